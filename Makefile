@@ -1,0 +1,66 @@
+# The course's commands. See README.md: `make book` and `make test` are the two set-up
+# commands; `make lab` and `make serve` are for instructors and readers.
+SHELL := /bin/bash
+.SHELLFLAGS := -eu -o pipefail -c
+.DEFAULT_GOAL := book
+
+PYTHON ?= python3
+VENV   := .venv
+PY     := $(VENV)/bin/python
+JB     := $(VENV)/bin/jupyter-book
+STAMP  := $(VENV)/.installed
+HOST   ?= 127.0.0.1
+PORT   ?= 8000
+export MPLBACKEND := Agg
+export PYDEVD_DISABLE_FILE_VALIDATION := 1
+
+.PHONY: book test lab serve audit lock clean venv
+
+venv: $(STAMP)
+
+# The venv is created from the pinned lock; coursekit itself is installed editable.
+$(STAMP): requirements.lock pyproject.toml
+	@$(PYTHON) -c 'import sys; assert sys.version_info >= (3, 11), "Python 3.11+ is needed, found " + sys.version' 
+	test -x $(PY) || $(PYTHON) -m venv $(VENV)
+	$(PY) -m pip install --quiet --upgrade "pip>=24"
+	$(PY) -m pip install --quiet -r requirements.lock
+	$(PY) -m pip install --quiet --no-deps -e .
+	touch $(STAMP)
+
+## book: build the book with every notebook executed, warnings as errors
+book: $(STAMP)
+	$(JB) build . -n -W --keep-going --all
+	@echo
+	@echo "The book is built: $(CURDIR)/_build/html/index.html"
+
+## test: unit tests, nbval of every notebook, the strict book build, browser checks
+test: $(STAMP)
+	$(PY) -m pytest
+
+## lab: JupyterLab on the notebooks, for instructors (widgets work live)
+lab: $(STAMP)
+	$(VENV)/bin/jupyter lab --notebook-dir=notebooks --ServerApp.ip=$(HOST)
+
+## serve: serve the built book on http://$(HOST):$(PORT)/
+serve: $(STAMP)
+	@test -f _build/html/index.html || { echo "no built book: run 'make book' first" >&2; exit 1; }
+	@echo "Serving the book at http://$(HOST):$(PORT)/index.html (Ctrl-C to stop)"
+	$(PY) -m http.server $(PORT) --bind $(HOST) --directory _build/html
+
+## audit: recompute every published claim and compare with the book's verdicts
+audit: $(STAMP)
+	$(PY) -m coursekit audit
+
+## lock: re-resolve requirements.lock from pyproject.toml's ranges (maintainers only)
+lock:
+	rm -rf .lockenv
+	$(PYTHON) -m venv .lockenv
+	.lockenv/bin/pip install --quiet --upgrade "pip>=24"
+	.lockenv/bin/pip install --quiet ".[book,test,lab]"
+	{ echo "# Fully pinned environment for the course; regenerate with 'make lock'."; \
+	  echo "# Python $$(.lockenv/bin/python -c 'import platform; print(platform.python_version())')"; \
+	  .lockenv/bin/pip freeze --exclude coursekit | LC_ALL=C sort -f; } > requirements.lock
+	rm -rf .lockenv
+
+clean:
+	rm -rf _build .pytest_cache

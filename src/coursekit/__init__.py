@@ -1,0 +1,53 @@
+"""coursekit: the package behind the pendulum-control course.
+
+Layers, in the one direction data flows (see the design notes):
+``params`` -> ``models`` -> ``lti`` -> ``design`` -> ``discrete`` -> ``simulate``
+-> ``metrics``; ``claims`` audits numbers from any layer.
+
+Notebooks start with :func:`expect_version`, so that a notebook written for one
+version of the package fails clearly, not obscurely, on an incompatible one.
+"""
+
+from __future__ import annotations
+
+from importlib.metadata import PackageNotFoundError, version as _dist_version
+
+try:
+    __version__ = _dist_version("coursekit")
+except PackageNotFoundError:  # running from a source tree without installing
+    __version__ = "0.0.0+unknown"
+
+__all__ = ["__version__", "expect_version", "parse_version"]
+
+
+def parse_version(text: str) -> tuple[int, ...]:
+    """``"0.1.0"`` -> ``(0, 1, 0)``; local and pre-release parts are dropped."""
+    if not isinstance(text, str) or not text.strip():
+        raise ValueError(f"version must be a non-empty string like '0.1', got {text!r}")
+    core = text.split("+", 1)[0]
+    parts = []
+    for piece in core.split("."):
+        digits = "".join(ch for ch in piece if ch.isdigit()) if piece[:1].isdigit() else ""
+        if not digits:
+            break
+        parts.append(int(digits))
+    if not parts:
+        raise ValueError(f"version must start with a number, got {text!r}")
+    return tuple(parts)
+
+
+def expect_version(minimum: str, below: str | None = None) -> str:
+    """Check that the installed coursekit is ``>= minimum`` (and ``< below``).
+
+    Returns the installed version; raises :class:`RuntimeError` with the
+    command to fix it otherwise.
+    """
+    have = parse_version(__version__)
+    want = parse_version(minimum)
+    if have < want or (below is not None and have >= parse_version(below)):
+        span = f">= {minimum}" + (f", < {below}" if below else "")
+        raise RuntimeError(
+            f"this notebook needs coursekit {span}, but {__version__} is installed; "
+            "run `make book` (or `pip install -e .`) from the repository root"
+        )
+    return __version__

@@ -1,0 +1,19 @@
+"""The claims of each chapter, one module per topic.
+
+Each module exposes ``claims() -> list[Claim]``; :func:`all_claims` collects
+them in book order. Add a module here when a chapter adds claims.
+"""
+
+from __future__ import annotations
+
+from coursekit.claims import Claim
+from coursekit.claimsets import parameters
+
+MODULES = (parameters,)
+
+
+def all_claims() -> list[Claim]:
+    out: list[Claim] = []
+    for module in MODULES:
+        out.extend(module.claims())
+    return out

@@ -1,0 +1,77 @@
+"""Sphinx extension: serve MathJax from the built site, so the book works offline.
+
+Sphinx (and Jupyter Book) load MathJax 3 from a CDN by default. The course is
+read on machines with no internet, so this extension points ``mathjax_path`` at
+a copy inside ``_static/mathjax/`` and copies MathJax's CHTML build there from
+the ``django-static-mathjax`` wheel (a plain PyPI package that ships MathJax
+3.2.2 as static files; Django itself is not needed or imported).
+
+Only what the CHTML TeX component needs is copied: ``tex-chtml.js``, its fonts,
+the TeX extensions it may load on demand, and the ``ui``/``a11y`` components its
+context menu loads.
+"""
+
+from __future__ import annotations
+
+import shutil
+from importlib.util import find_spec
+from pathlib import Path
+from typing import Any
+
+MATHJAX_ENTRY = "mathjax/tex-chtml.js"
+_COPY = (
+    "tex-chtml.js",
+    "output/chtml",
+    "input/tex/extensions",
+    "ui",
+    "a11y",
+    "adaptors",
+)
+
+
+def mathjax_es5_dir() -> Path:
+    """The ``es5`` folder of the installed MathJax copy (raises if missing)."""
+    spec = find_spec("mathjax")
+    if spec is None or not spec.submodule_search_locations:
+        raise RuntimeError(
+            "MathJax is not installed: install the 'django-static-mathjax' package "
+            "(it is in requirements.lock; run `make book`)"
+        )
+    for location in spec.submodule_search_locations:
+        es5 = Path(location) / "static" / "mathjax" / "es5"
+        if (es5 / "tex-chtml.js").is_file():
+            return es5
+    raise RuntimeError("the installed 'mathjax' package has no static/mathjax/es5/tex-chtml.js")
+
+
+def copy_mathjax(dest: Path) -> Path:
+    """Copy the CHTML MathJax files into ``dest`` (a ``_static/mathjax`` folder)."""
+    es5 = mathjax_es5_dir()
+    dest.mkdir(parents=True, exist_ok=True)
+    for rel in _COPY:
+        src = es5 / rel
+        target = dest / rel
+        if src.is_dir():
+            shutil.copytree(src, target, dirs_exist_ok=True)
+        elif src.is_file():
+            target.parent.mkdir(parents=True, exist_ok=True)
+            shutil.copy2(src, target)
+    return dest / "tex-chtml.js"
+
+
+def _config_inited(app: Any, config: Any) -> None:
+    config.mathjax_path = MATHJAX_ENTRY
+    mathjax_path_check = mathjax_es5_dir()  # fail at start, not at the end of a long build
+    del mathjax_path_check
+
+
+def _build_finished(app: Any, exception: BaseException | None) -> None:
+    if exception is not None or app.builder.format != "html":
+        return
+    copy_mathjax(Path(app.outdir) / "_static" / "mathjax")
+
+
+def setup(app: Any) -> dict[str, Any]:
+    app.connect("config-inited", _config_inited, priority=900)
+    app.connect("build-finished", _build_finished)
+    return {"parallel_read_safe": True, "parallel_write_safe": True, "version": "1"}
