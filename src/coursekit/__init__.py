@@ -10,6 +10,7 @@ version of the package fails clearly, not obscurely, on an incompatible one.
 
 from __future__ import annotations
 
+import re
 from importlib.metadata import PackageNotFoundError, version as _dist_version
 
 try:
@@ -27,10 +28,12 @@ def parse_version(text: str) -> tuple[int, ...]:
     core = text.split("+", 1)[0]
     parts = []
     for piece in core.split("."):
-        digits = "".join(ch for ch in piece if ch.isdigit()) if piece[:1].isdigit() else ""
-        if not digits:
+        m = re.match(r"\d+", piece)
+        if m is None:
             break
-        parts.append(int(digits))
+        parts.append(int(m.group()))
+        if m.end() != len(piece):  # "0rc1": a pre-release tail ends the release part
+            break
     if not parts:
         raise ValueError(f"version must start with a number, got {text!r}")
     return tuple(parts)
@@ -42,9 +45,12 @@ def expect_version(minimum: str, below: str | None = None) -> str:
     Returns the installed version; raises :class:`RuntimeError` with the
     command to fix it otherwise.
     """
-    have = parse_version(__version__)
-    want = parse_version(minimum)
-    if have < want or (below is not None and have >= parse_version(below)):
+    def padded(v: tuple[int, ...]) -> tuple[int, ...]:
+        return v + (0,) * (6 - len(v))
+
+    have = padded(parse_version(__version__))
+    want = padded(parse_version(minimum))
+    if have < want or (below is not None and have >= padded(parse_version(below))):
         span = f">= {minimum}" + (f", < {below}" if below else "")
         raise RuntimeError(
             f"this notebook needs coursekit {span}, but {__version__} is installed; "

@@ -34,7 +34,11 @@ def main(argv: Sequence[str] | None = None) -> int:
 
 
 def _audit(args: argparse.Namespace) -> int:
-    table = default_registry().table(source=args.source, prefix=args.prefix)
+    try:
+        table = default_registry().table(source=args.source, prefix=args.prefix)
+    except ValueError as exc:
+        print(f"python -m coursekit audit: {exc}", file=sys.stderr)
+        return 2
     if not table.results:
         print(f"no claims match source={args.source!r} prefix={args.prefix!r}", file=sys.stderr)
         return 2

@@ -149,7 +149,7 @@ class Claim:
     compare: Callable[[Any, Any], bool] | None = field(default=None, compare=False)
 
     def __post_init__(self) -> None:
-        if not isinstance(self.id, str) or not _ID_RE.match(self.id):
+        if not isinstance(self.id, str) or not _ID_RE.fullmatch(self.id):
             raise ValueError(
                 f"id must be a dotted lower-case name like 'twip.table3.m_p', got {self.id!r}"
             )
@@ -209,6 +209,8 @@ class Claim:
 def _contains_number(x: Any) -> bool:
     if _is_number(x):
         return True
+    if hasattr(x, "tolist"):
+        return _contains_number(x.tolist())
     if isinstance(x, (list, tuple)):
         return any(_contains_number(i) for i in x)
     return False
@@ -256,7 +258,7 @@ def to_jsonable(x: Any) -> Any:
             return int(x)
         return v if math.isfinite(v) else str(v)
     if isinstance(x, Complex):
-        return {"re": float(x.real), "im": float(x.imag)}
+        return {"re": to_jsonable(float(x.real)), "im": to_jsonable(float(x.imag))}
     if hasattr(x, "tolist"):
         return to_jsonable(x.tolist())
     if isinstance(x, dict):
@@ -419,7 +421,7 @@ class AuditTable:
         def cut(s: str) -> str:
             return s if len(s) <= max_width else s[: max_width - 1] + "…"
 
-        cells = [[cut(row[c]) for c in columns] for row in rows]
+        cells = [[row[c] if c == "id" else cut(row[c]) for c in columns] for row in rows]
         widths = [max([len(h)] + [len(r[i]) for r in cells]) for i, h in enumerate(columns)]
         line = lambda vals: "  ".join(v.ljust(w) for v, w in zip(vals, widths)).rstrip()  # noqa: E731
         out = [line(list(columns)), line(["-" * w for w in widths])]
