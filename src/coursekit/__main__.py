@@ -57,5 +57,16 @@ def _audit(args: argparse.Namespace) -> int:
     return 0 if table.all_agree else 1
 
 
+def _entry() -> int:
+    try:
+        return main()
+    except BrokenPipeError:  # `python -m coursekit audit | head`
+        import os
+
+        devnull = os.open(os.devnull, os.O_WRONLY)
+        os.dup2(devnull, sys.stdout.fileno())
+        return 0
+
+
 if __name__ == "__main__":
-    sys.exit(main())
+    sys.exit(_entry())
