@@ -75,6 +75,8 @@ sphinx:
     bibtex_default_style: plain
     suppress_warnings: []
     nitpicky: true
+    html_context:
+      default_mode: light
     html_theme_options:
       use_download_button: true
       use_fullscreen_button: true

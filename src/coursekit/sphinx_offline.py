@@ -71,7 +71,32 @@ def _build_finished(app: Any, exception: BaseException | None) -> None:
     copy_mathjax(Path(app.outdir) / "_static" / "mathjax")
 
 
+def _dedupe_scripts(app: Any, pagename: str, templatename: str, context: dict[str, Any],
+                    doctree: Any) -> None:
+    """Drop repeated ``<script>`` entries from a page's head.
+
+    Sphinx 7.4 can add the same inline script twice when several extensions
+    register it (fixed upstream in sphinx-doc/sphinx#13402); a doubled
+    ``const THEBE_JS_URL = ...`` is then a SyntaxError in the browser console.
+    """
+    scripts = context.get("script_files")
+    if not scripts:
+        return
+    seen: set[tuple[str, tuple[tuple[str, str], ...]]] = set()
+    unique = []
+    for js in scripts:
+        filename = getattr(js, "filename", js) or ""
+        attributes = getattr(js, "attributes", {}) or {}
+        key = (str(filename), tuple(sorted((str(k), str(v)) for k, v in attributes.items())))
+        if key in seen:
+            continue
+        seen.add(key)
+        unique.append(js)
+    context["script_files"] = unique
+
+
 def setup(app: Any) -> dict[str, Any]:
+    app.connect("html-page-context", _dedupe_scripts, priority=999)
     app.connect("config-inited", _config_inited, priority=900)
     app.connect("build-finished", _build_finished)
     return {"parallel_read_safe": True, "parallel_write_safe": True, "version": "1"}

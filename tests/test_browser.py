@@ -1,0 +1,571 @@
+"""Open every page of the built book in headless Chromium and check what a reader sees.
+
+For each page listed in ``_toc.yml`` (plus ``genindex.html`` and ``search.html``)
+the test loads the page from a local HTTP server and fails if
+
+* the browser console logs an error, a script throws, a request fails or gets an
+  HTTP status >= 400, or the page tries to reach any other host (the book must
+  work offline, so such requests are blocked and reported);
+* a math element (``div.math`` / ``span.math``) was not typeset by MathJax, or
+  MathJax reports a TeX error in it, or MathJax was loaded from anywhere but the
+  book's own ``_static/mathjax/`` folder;
+* an image did not load;
+* an internal link points to a file missing from the build, or to an anchor
+  (``#id``) missing from its target page.
+
+Each content page is saved as a full-page screenshot in
+``_build/screenshots/`` (``book/intro.html`` -> ``book__intro.png``).
+``index.html`` (a redirect written by Jupyter Book) is checked to land on the
+root page, and any built page not in ``_toc.yml`` is checked too.
+
+Needs Chromium at ``/usr/bin/chromium`` (``apt-get install chromium``) and the
+``playwright`` Python package; without them the tests are skipped, except when
+the ``CI`` environment variable is set, where that is a failure.
+"""
+
+from __future__ import annotations
+
+import functools
+import os
+import shutil
+import threading
+from dataclasses import dataclass, field
+from html.parser import HTMLParser
+from http.server import SimpleHTTPRequestHandler, ThreadingHTTPServer
+from pathlib import Path, PurePosixPath
+from typing import Any
+from urllib.parse import unquote, urljoin, urlsplit
+
+import pytest
+import yaml
+
+ROOT = Path(__file__).resolve().parent.parent
+
+CHROMIUM_PATH = "/usr/bin/chromium"
+CHROMIUM_ARGS = [
+    "--headless",
+    "--no-sandbox",
+    "--disable-gpu",
+    "--disable-background-networking",
+    "--disable-component-update",
+    "--disable-sync",
+    "--no-first-run",
+    "--disable-quic",
+]
+VIEWPORT = {"width": 1280, "height": 900}
+TIMEOUT_MS = 20_000
+MATHJAX_START_TIMEOUT_MS = 5_000
+
+#: Folders of the HTML output that hold assets, not pages.
+NON_PAGE_DIRS = {"_static", "_sources", "_images", "_downloads"}
+#: Pages Sphinx generates: checked in the browser, but not screenshotted.
+GENERATED_PAGES = ["genindex.html", "search.html"]
+#: Jupyter Book writes this as a ``<meta http-equiv="Refresh">`` to the root page.
+REDIRECT_PAGE = "index.html"
+MATHJAX_DIR = "_static/mathjax/"
+MATHJAX_ENTRY = MATHJAX_DIR + "tex-chtml.js"
+
+pytestmark = pytest.mark.browser
+
+
+# --------------------------------------------------------------------------- pages
+
+
+def _docname_to_html(docname: str) -> str:
+    path = PurePosixPath(docname.strip().lstrip("./"))
+    if path.suffix in {".md", ".ipynb", ".rst", ".myst", ".py"}:
+        path = path.with_suffix("")
+    return f"{path}.html"
+
+
+def toc_pages(root: Path = ROOT) -> list[str]:
+    """The HTML pages ``_toc.yml`` promises, root page first, e.g. ``book/intro.html``.
+
+    ``glob:`` and ``url:`` entries are not expanded here; pages they produce are
+    still found by :func:`test_pages_not_in_toc`, which walks the build.
+    """
+    toc = yaml.safe_load((root / "_toc.yml").read_text(encoding="utf-8"))
+    docnames: list[str] = [toc["root"]]
+
+    def walk(node: Any) -> None:
+        if isinstance(node, dict):
+            if isinstance(node.get("file"), str):
+                docnames.append(node["file"])
+            for key, value in node.items():
+                if key != "file":
+                    walk(value)
+        elif isinstance(node, list):
+            for item in node:
+                walk(item)
+
+    walk({key: value for key, value in toc.items() if key != "root"})
+    return list(dict.fromkeys(_docname_to_html(name) for name in docnames))
+
+
+def built_pages(html_dir: Path) -> list[str]:
+    """Every HTML page in the build (assets folders, genindex and search left out)."""
+    pages = []
+    for path in sorted(html_dir.rglob("*.html")):
+        rel = path.relative_to(html_dir)
+        if NON_PAGE_DIRS.intersection(rel.parts[:-1]):
+            continue
+        if rel.as_posix() in GENERATED_PAGES:
+            continue
+        pages.append(rel.as_posix())
+    return pages
+
+
+def screenshot_name(rel: str) -> str:
+    stem = rel[: -len(".html")] if rel.endswith(".html") else rel
+    return stem.replace("/", "__") + ".png"
+
+
+TOC_PAGES = toc_pages()
+
+
+# ----------------------------------------------------------------- static anchors
+
+
+class _IdCollector(HTMLParser):
+    def __init__(self) -> None:
+        super().__init__(convert_charrefs=True)
+        self.ids: set[str] = set()
+
+    def handle_starttag(self, tag: str, attrs: list[tuple[str, str | None]]) -> None:
+        for name, value in attrs:
+            if value is not None and (name == "id" or (name == "name" and tag == "a")):
+                self.ids.add(value)
+
+
+@functools.lru_cache(maxsize=None)
+def _ids_in(path: Path) -> frozenset[str]:
+    parser = _IdCollector()
+    parser.feed(path.read_text(encoding="utf-8", errors="replace"))
+    parser.close()
+    return frozenset(parser.ids)
+
+
+# ------------------------------------------------------------------------ fixtures
+
+
+@dataclass
+class Site:
+    html_dir: Path
+    base_url: str | None        # "http://127.0.0.1:PORT/", or None if nothing to serve
+    problem: str | None         # why the build cannot be browsed, if it cannot
+
+    def url(self, rel: str) -> str:
+        assert self.base_url is not None
+        return self.base_url + rel
+
+    def require(self) -> None:
+        if self.problem:
+            pytest.fail(self.problem, pytrace=False)
+
+
+class _QuietHandler(SimpleHTTPRequestHandler):
+    def log_message(self, format: str, *args: Any) -> None:  # noqa: A002
+        pass
+
+
+def _build_problem(built_book: Any) -> str | None:
+    index = built_book.html_dir / "index.html"
+    if built_book.returncode in (0, None) and index.is_file():
+        return None
+    why = (f"the book build failed (exit code {built_book.returncode})"
+           if built_book.returncode not in (0, None)
+           else f"the book build wrote no {index}")
+    log = built_book.log[:3000] if built_book.log else "(no log)"
+    return (f"cannot check the book in a browser: {why}. "
+            f"See the build log (first 3000 characters):\n{log}")
+
+
+@pytest.fixture(scope="session")
+def site(built_book: Any):
+    """Serve ``built_book.html_dir`` on 127.0.0.1 for the whole session."""
+    problem = _build_problem(built_book)
+    html_dir = built_book.html_dir
+    if not html_dir.is_dir():
+        yield Site(html_dir, None, problem or f"{html_dir} does not exist")
+        return
+    handler = functools.partial(_QuietHandler, directory=str(html_dir))
+    server = ThreadingHTTPServer(("127.0.0.1", 0), handler)
+    server.daemon_threads = True
+    thread = threading.Thread(target=server.serve_forever, name="book-http", daemon=True)
+    thread.start()
+    try:
+        host, port = server.server_address[:2]
+        yield Site(html_dir, f"http://{host}:{port}/", problem)
+    finally:
+        server.shutdown()
+        server.server_close()
+        thread.join(timeout=10)
+
+
+@dataclass
+class Chromium:
+    browser: Any = None
+    missing: str | None = None  # set when Chromium or Playwright is absent
+
+    def require(self) -> Any:
+        if self.missing:
+            if os.environ.get("CI"):
+                pytest.fail(f"{self.missing} (CI is set, so this is a failure, not a skip)",
+                            pytrace=False)
+            pytest.skip(self.missing)
+        return self.browser
+
+
+def _find_chromium() -> str | None:
+    if Path(CHROMIUM_PATH).is_file():
+        return CHROMIUM_PATH
+    return shutil.which("chromium")
+
+
+@pytest.fixture(scope="session")
+def chromium():
+    """One headless Chromium for the session (or the reason there is none)."""
+    hint = ("install it with `apt-get install chromium` (the Debian package; "
+            "`playwright install` needs the internet) and `pip install playwright`")
+    try:
+        from playwright.sync_api import sync_playwright
+    except ImportError:
+        yield Chromium(missing=f"the playwright Python package is not importable: {hint}")
+        return
+    executable = _find_chromium()
+    if executable is None:
+        yield Chromium(missing=f"Chromium not found at {CHROMIUM_PATH} or on PATH: {hint}")
+        return
+    playwright = sync_playwright().start()
+    try:
+        browser = playwright.chromium.launch(
+            executable_path=executable, headless=True, args=CHROMIUM_ARGS)
+        try:
+            yield Chromium(browser=browser)
+        finally:
+            browser.close()
+    finally:
+        playwright.stop()
+
+
+# ----------------------------------------------------------------------- the check
+
+
+@dataclass
+class PageReport:
+    rel: str
+    problems: list[str] = field(default_factory=list)
+
+    def add(self, kind: str, detail: str) -> None:
+        self.problems.append(f"[{kind}] {detail}")
+
+
+_MATH_JS = r"""
+() => {
+  const items = [];
+  const md = window.MathJax && MathJax.startup && MathJax.startup.document;
+  if (md && md.math) { for (const item of md.math) items.push(item); }
+  const sourceOf = (el) => {
+    for (const item of items) {
+      if (item.typesetRoot && el.contains(item.typesetRoot)) return item.math;
+    }
+    const copy = el.cloneNode(true);
+    copy.querySelectorAll('.eqno').forEach(n => n.remove());
+    return copy.textContent;
+  };
+  const els = Array.from(document.querySelectorAll('div.math, span.math'))
+    .filter(el => !el.parentElement || !el.parentElement.closest('div.math, span.math'));
+  return {
+    elements: els.map((el, i) => {
+      const err = el.querySelector('mjx-merror, merror, [data-mjx-error]');
+      // MathJax's `noundefined` extension shows an unknown macro as red text, not an error.
+      const undefinedMacros = Array.from(
+          el.querySelectorAll('mtext[mathcolor="red"], mjx-mtext[style*="color: red"]'))
+        .map(t => t.textContent).filter(t => t.startsWith('\\'));
+      return {
+        index: i,
+        tag: el.tagName.toLowerCase(),
+        id: el.id || (el.closest('[id]') ? el.closest('[id]').id : ''),
+        typeset: el.querySelector('mjx-container') !== null,
+        error: err ? (err.getAttribute('data-mjx-error') || err.textContent || 'TeX error') : null,
+        undefinedMacros: Array.from(new Set(undefinedMacros)),
+        source: (sourceOf(el) || '').trim().slice(0, 160),
+      };
+    }),
+    strayErrors: Array.from(document.querySelectorAll('mjx-merror'))
+      .filter(e => !e.closest('div.math, span.math'))
+      .map(e => e.getAttribute('data-mjx-error') || e.textContent),
+    scripts: Array.from(document.scripts).map(s => s.src).filter(s => /mathjax/i.test(s)),
+    resources: performance.getEntriesByType('resource').map(r => r.name)
+      .filter(n => /mathjax/i.test(n)),
+    hasMathJax: !!(window.MathJax && MathJax.startup),
+  };
+}
+"""
+
+_MATHJAX_DONE_JS = """
+async (timeoutMs) => {
+  if (!(window.MathJax && MathJax.startup)) return 'done';
+  const timeout = new Promise(done => setTimeout(() => done(`timed out after ${timeoutMs} ms`),
+                                                 timeoutMs));
+  const finished = MathJax.startup.promise.then(() => 'done', err => `rejected: ${err}`);
+  return Promise.race([finished, timeout]);
+}
+"""
+
+_IMAGES_JS = """
+async () => {
+  const imgs = Array.from(document.images);
+  for (const img of imgs) { if (img.loading === 'lazy') img.loading = 'eager'; }
+  await Promise.all(imgs.map(img => img.complete ? null : new Promise(done => {
+    img.addEventListener('load', done, {once: true});
+    img.addEventListener('error', done, {once: true});
+    setTimeout(done, 10000);
+  })));
+  return imgs.filter(img => !(img.complete && img.naturalWidth > 0))
+    .map(img => ({src: img.currentSrc || img.src, attr: img.getAttribute('src') || '',
+                  alt: img.alt || ''}));
+}
+"""
+
+# A matplotlib figure shown as its text repr means the kernel had no inline backend
+# (for example MPLBACKEND=Agg in the build's environment), so the plot is missing.
+# A code cell whose shown source calls plt.show() but whose output has no image lost
+# its plot the same way (with a non-inline backend plt.show() prints nothing at all).
+_FIGURE_TEXT_JS = r"""
+() => ({
+  asText: Array.from(document.querySelectorAll('.cell_output pre, div.output pre'))
+    .map(pre => pre.textContent.trim())
+    .filter(t => /^<Figure size [\d.]+x[\d.]+ with \d+ Axes>$/m.test(t))
+    .map(t => t.slice(0, 200)),
+  showWithoutImage: Array.from(document.querySelectorAll('div.cell'))
+    .filter(cell => {
+      const input = cell.querySelector('.cell_input');
+      return input && /\bplt\.show\(\s*\)/.test(input.textContent)
+        && !cell.querySelector('.cell_output img, .cell_output svg, .cell_output canvas');
+    })
+    .map(cell => {
+      const lines = cell.querySelector('.cell_input').textContent.trim().split('\n');
+      return (cell.id ? `#${cell.id}: ` : '') + lines.slice(0, 2).join(' | ').slice(0, 160);
+    }),
+})
+"""
+
+_LINKS_JS = """
+() => ({
+  links: Array.from(document.querySelectorAll('a[href]'))
+    .map(a => ({href: a.href, attr: a.getAttribute('href')})),
+  ids: Array.from(document.querySelectorAll('[id], a[name]')).map(e => e.id || e.name),
+})
+"""
+
+
+def _check_math(page: Any, site: Site, report: PageReport) -> None:
+    # Sphinx loads tex-chtml.js with `defer` after an inline `window.MathJax = {config}`,
+    # so by the load event MathJax.startup exists, unless the script failed to load.
+    try:
+        page.wait_for_function(
+            "() => !window.MathJax || (window.MathJax.startup && window.MathJax.startup.promise)",
+            timeout=MATHJAX_START_TIMEOUT_MS)
+    except Exception as exc:  # playwright TimeoutError
+        report.add("mathjax", f"MathJax never started (did tex-chtml.js load?): {exc}")
+    else:
+        outcome = page.evaluate(_MATHJAX_DONE_JS, TIMEOUT_MS)
+        if outcome != "done":
+            report.add("mathjax", f"MathJax did not finish typesetting: {outcome}")
+    info = page.evaluate(_MATH_JS)
+    elements = info["elements"]
+    for el in elements:
+        where = f"{el['tag']}.math #{el['index'] + 1}" + (f" (in #{el['id']})" if el["id"] else "")
+        if not el["typeset"]:
+            report.add("math", f"{where} was not typeset by MathJax: {el['source']!r}")
+        if el["error"]:
+            report.add("math", f"{where}: TeX error {el['error']!r} in {el['source']!r}")
+        for macro in el["undefinedMacros"]:
+            report.add("math", f"{where}: undefined TeX macro {macro} (shown in red) "
+                               f"in {el['source']!r}")
+    for err in info["strayErrors"]:
+        report.add("math", f"MathJax error outside a .math element: {err!r}")
+    if not elements:
+        return
+    local = site.url(MATHJAX_DIR)
+    # Sphinx appends a cache-busting "?v=<hash>" to local scripts
+    if site.url(MATHJAX_ENTRY) not in [u.split("?", 1)[0] for u in info["scripts"]]:
+        report.add("mathjax", f"page has math but no <script src=...{MATHJAX_ENTRY}>; "
+                              f"MathJax scripts: {info['scripts']}")
+    for url in dict.fromkeys(info["scripts"] + info["resources"]):
+        if not url.startswith(local):
+            report.add("mathjax", f"MathJax file loaded from outside the book's "
+                                  f"{MATHJAX_DIR}: {url}")
+    if not info["hasMathJax"]:
+        report.add("mathjax", "page has math but window.MathJax.startup does not exist")
+
+
+def _check_images(page: Any, report: PageReport) -> None:
+    for img in page.evaluate(_IMAGES_JS):
+        report.add("image", f"image did not load: {img['src']} (src={img['attr']!r}, "
+                            f"alt={img['alt']!r})")
+
+
+def _check_figures(page: Any, report: PageReport) -> None:
+    found = page.evaluate(_FIGURE_TEXT_JS)
+    hint = "was the kernel's matplotlib backend non-inline, e.g. MPLBACKEND=Agg in the build?"
+    for text in found["asText"]:
+        report.add("figure", f"a notebook output shows a matplotlib figure as text, not as "
+                             f"an image ({text!r}): {hint}")
+    for cell in found["showWithoutImage"]:
+        report.add("figure", f"a code cell calls plt.show() but its output has no image "
+                             f"({cell!r}): {hint}")
+
+
+def _target_file(site: Site, path: str) -> tuple[str, Path]:
+    rel = unquote(path).lstrip("/")
+    target = site.html_dir / rel
+    if rel == "" or rel.endswith("/") or target.is_dir():
+        rel = (rel.rstrip("/") + "/index.html").lstrip("/")
+        target = site.html_dir / rel
+    return rel, target
+
+
+def _check_links(page: Any, site: Site, report: PageReport, page_url: str) -> None:
+    data = page.evaluate(_LINKS_JS)
+    live_ids = set(data["ids"])
+    origin = urlsplit(site.url(""))
+    here = urlsplit(page_url)
+    html_root = site.html_dir.resolve()
+    seen: set[str] = set()
+    for link in data["links"]:
+        url = urljoin(page_url, link["href"])
+        parts = urlsplit(url)
+        if (parts.scheme, parts.netloc) != (origin.scheme, origin.netloc):
+            continue  # external, mailto:, javascript:, data: ...
+        if url in seen:
+            continue
+        seen.add(url)
+        rel, target = _target_file(site, parts.path)
+        resolved = target.resolve()
+        if html_root not in resolved.parents and resolved != html_root:
+            report.add("link", f"href={link['attr']!r} points outside the book: {url}")
+            continue
+        if not target.is_file():
+            report.add("link", f"href={link['attr']!r} -> /{rel}: no such file in the build")
+            continue
+        fragment = unquote(parts.fragment)
+        if not fragment or not rel.endswith(".html"):
+            continue
+        ids = set(_ids_in(target))
+        if parts.path == here.path:
+            ids |= live_ids  # ids added by scripts on this very page count too
+        if fragment not in ids:
+            report.add("anchor", f"href={link['attr']!r} -> /{rel}#{fragment}: "
+                                 f"no id={fragment!r} in {rel}")
+
+
+def check_page(browser: Any, site: Site, rel: str, *, screenshot_dir: Path | None,
+               expect_url: str | None = None) -> PageReport:
+    """Load ``rel`` in a fresh browser context and run every check on it."""
+    report = PageReport(rel)
+    base = site.url("")
+    context = browser.new_context(viewport=VIEWPORT)
+    blocked: set[str] = set()
+
+    def route(route: Any) -> None:
+        url = route.request.url
+        if url.startswith(base) or url.startswith("data:") or url.startswith("blob:"):
+            route.continue_()
+        else:
+            blocked.add(url)
+            report.add("offline", f"page tried to load a resource from another host "
+                                  f"(blocked): {url}")
+            route.abort()
+
+    context.route("**/*", route)
+    page = context.new_page()
+    page.set_default_timeout(TIMEOUT_MS)
+
+    def on_console(msg: Any) -> None:
+        if msg.type == "error":
+            loc = msg.location or {}
+            where = loc.get("url", "")
+            if where in blocked:
+                return  # "Failed to load resource" for a request already reported
+            if loc.get("lineNumber") is not None and where:
+                where += f":{loc['lineNumber']}"
+            report.add("console", f"{msg.text}" + (f" (at {where})" if where else ""))
+
+    def on_request_failed(request: Any) -> None:
+        if request.url in blocked:
+            return
+        report.add("request", f"request failed ({request.failure}): {request.url}")
+
+    def on_response(response: Any) -> None:
+        if response.status >= 400:
+            report.add("http", f"HTTP {response.status} for {response.url}")
+
+    page.on("console", on_console)
+    page.on("pageerror", lambda exc: report.add("pageerror", f"uncaught {exc}"))
+    page.on("requestfailed", on_request_failed)
+    page.on("response", on_response)
+    try:
+        page.goto(site.url(rel), wait_until="load")
+        if expect_url is not None:
+            page.wait_for_url(expect_url, wait_until="load")
+        _check_math(page, site, report)
+        page.evaluate("() => document.fonts.ready.then(() => true)")
+        _check_images(page, report)
+        _check_figures(page, report)
+        _check_links(page, site, report, page.url)
+        if screenshot_dir is not None:
+            screenshot_dir.mkdir(parents=True, exist_ok=True)
+            page.screenshot(path=str(screenshot_dir / screenshot_name(rel)), full_page=True)
+    except Exception as exc:  # a timeout or a crashed page: report it with the rest
+        report.add("browser", f"{type(exc).__name__}: {exc}")
+    finally:
+        context.close()
+    return report
+
+
+def _fail_if_problems(reports: list[PageReport]) -> None:
+    bad = [r for r in reports if r.problems]
+    if bad:
+        lines = []
+        for r in bad:
+            lines.append(f"{r.rel}: {len(r.problems)} problem(s)")
+            lines.extend(f"  {p}" for p in r.problems)
+        pytest.fail("\n".join(lines), pytrace=False)
+
+
+# --------------------------------------------------------------------------- tests
+
+
+@pytest.mark.parametrize("rel", TOC_PAGES + GENERATED_PAGES)
+def test_page(rel: str, site: Site, chromium: Chromium, built_book: Any) -> None:
+    """No errors, math typeset, images loaded, links and anchors resolve; screenshot."""
+    site.require()
+    browser = chromium.require()
+    assert (site.html_dir / rel).is_file(), (
+        f"{rel} is listed in _toc.yml but is not in the build ({site.html_dir})")
+    shots = None if rel in GENERATED_PAGES else built_book.screenshots_dir
+    _fail_if_problems([check_page(browser, site, rel, screenshot_dir=shots)])
+
+
+def test_index_redirects_to_root_page(site: Site, chromium: Chromium) -> None:
+    """``index.html`` sends the reader to the root page, without errors on the way."""
+    site.require()
+    browser = chromium.require()
+    assert (site.html_dir / REDIRECT_PAGE).is_file(), f"no {REDIRECT_PAGE} in the build"
+    root_page = TOC_PAGES[0]
+    report = check_page(browser, site, REDIRECT_PAGE, screenshot_dir=None,
+                        expect_url=site.url(root_page))
+    _fail_if_problems([report])
+
+
+def test_pages_not_in_toc(site: Site, chromium: Chromium, built_book: Any) -> None:
+    """Any other page found in the build (an orphan, a glob entry) gets the same checks."""
+    site.require()
+    browser = chromium.require()
+    listed = set(TOC_PAGES) | {REDIRECT_PAGE}
+    extra = [rel for rel in built_pages(site.html_dir) if rel not in listed]
+    reports = [check_page(browser, site, rel, screenshot_dir=built_book.screenshots_dir)
+               for rel in extra]
+    _fail_if_problems(reports)
