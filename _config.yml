@@ -71,6 +71,7 @@ sphinx:
     math_eqref_format: "Eq. ({number})"
     numfig_secnum_depth: 1
     nb_merge_streams: true
+    nb_render_markdown_format: myst
     bibtex_reference_style: author_year
     bibtex_default_style: plain
     suppress_warnings: []

@@ -10,6 +10,11 @@ parts:
   - caption: The two plants
     chapters:
       - file: notebooks/01_two_plants
+  - caption: The two-wheeled inverted pendulum
+    chapters:
+      - file: notebooks/02_twip_newton_euler
+      - file: notebooks/03_twip_linearization
+      - file: notebooks/04_twip_open_closed_loop
   - caption: Reference
     chapters:
       - file: book/errata

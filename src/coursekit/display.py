@@ -71,3 +71,69 @@ def derived_table(params: TwoWheeledPendulumParams | PropellerPendulumParams) ->
             for name, (v, unit, formula) in params.derived().items()]
     return Table(["quantity", "value", "unit", "formula"], rows,
                  caption=f"Derived quantities ({type(params).__name__})")
+
+
+class Markdown:
+    """Markdown text (with $...$ math) that shows as itself in a notebook and the book,
+    and as the same text under nbval."""
+
+    def __init__(self, text: str) -> None:
+        self.text = text
+
+    def _repr_markdown_(self) -> str:
+        return self.text
+
+    def __repr__(self) -> str:
+        return self.text
+
+
+def equation_report(numbers: Sequence[int], show_ours: str = "when-different") -> Markdown:
+    """Each printed equation of cintra2021 Chapter 4 beside the course's derivation.
+
+    ``show_ours``: ``"when-different"`` (default) shows the course's form only
+    where the printed one is not correct; ``"always"`` shows both every time.
+    """
+    import sympy as sp
+
+    from coursekit.models import twip
+
+    if show_ours not in ("when-different", "always"):
+        raise ValueError(f"show_ours must be 'when-different' or 'always', got {show_ours!r}")
+    special = {
+        38: (r"\sum T = I\,\ddot{\theta}_p",
+             "Euler's law of rotation about the centre of mass (the thesis writes $I$ for $J_p$)"),
+        45: (r"\cos\theta_p \approx 1", None),
+        46: (r"\sin\theta_p \approx \theta_p", None),
+        47: (r"\dot{\theta}_p^2 \approx 0", None),
+    }
+    blocks = []
+    for n in numbers:
+        if n in special or n in (50, 51, 52, 53, 54):
+            c = twip.check(n)
+            if n in special:
+                tex, what = special[n]
+                what = what or ("the first-order Taylor term at the upright position agrees"
+                                if c.correct else "**disagrees** with the first-order Taylor term")
+            else:
+                sym = {50: twip.A_, 51: twip.B_, 52: twip.C_, 53: twip.D_, 54: twip.E_}[n]
+                tex = twip.latex(sp.Eq(sym, twip.COMPACT_DEFINITIONS[sym]))
+                what = "a definition"
+            blocks.append("\n".join([f"**Eq. ({n})**, {what}.", "", "$$", tex, "$$"]))
+            continue
+        if n not in twip.STEPS:
+            raise ValueError(f"numbers must be equations of Chapter 4 (5 to 61), got {n!r}")
+        c = twip.check(n)
+        if c.principle:
+            status = "first principle: matches the course's free-body diagram" if c.correct \
+                else "first principle: **does not** match the course's physics"
+        else:
+            status = "follows from the printed steps before it" if c.follows \
+                else "**does not follow** from the printed steps before it"
+            if c.follows and not c.correct:
+                status += ", but inherits an earlier error"
+        lines = [f"**Eq. ({n})**, {status}.", "", "$$", twip.latex(c.printed), "$$"]
+        if show_ours == "always" or not c.correct:
+            lines += ["", "Course's derivation:" if c.correct else "Correct form (course's derivation):",
+                      "", "$$", twip.latex(c.derived), "$$"]
+        blocks.append("\n".join(lines))
+    return Markdown("\n\n".join(blocks))

@@ -7,9 +7,9 @@ them in book order. Add a module here when a chapter adds claims.
 from __future__ import annotations
 
 from coursekit.claims import Claim
-from coursekit.claimsets import parameters
+from coursekit.claimsets import parameters, twip_model
 
-MODULES = (parameters,)
+MODULES = (parameters, twip_model)
 
 
 def all_claims() -> list[Claim]:
