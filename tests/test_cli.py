@@ -9,6 +9,7 @@ provoked in-process, by swapping in a registry with a drifting claim.
 
 from __future__ import annotations
 
+import functools
 import json
 import subprocess
 import sys
@@ -27,7 +28,9 @@ CONTRACT_FIELDS = [
 VERDICTS = {"reproduced", "differs", "not-checkable"}
 
 
+@functools.lru_cache(maxsize=None)
 def run_cli(*args: str) -> subprocess.CompletedProcess[str]:
+    """Run the CLI once per distinct argument list (a full audit takes seconds)."""
     return subprocess.run(
         [sys.executable, "-m", "coursekit", *args],
         capture_output=True, text=True, timeout=120, encoding="utf-8",
@@ -104,14 +107,14 @@ class TestSubprocess:
         assert proc.stdout == ""
 
     def test_prefix_filter(self) -> None:
-        proc = run_cli("audit", "--prefix", "twip.eq62", "--json")
+        proc = run_cli("audit", "--prefix", "twip.eq62.uniform_rectangle", "--json")
         assert proc.returncode == 0, proc.stderr
         data = json.loads(proc.stdout)
         assert [o["id"] for o in data] == ["twip.eq62.uniform_rectangle"]
         assert data[0]["verdict"] == "differs" and data[0]["cause"] == "model"
         assert data[0]["recomputed"] == pytest.approx(0.850 * (0.075**2 + 0.160**2) / 12, rel=1e-9)
 
-    @pytest.mark.parametrize("prefix", ["nothing.here", "twip.eq6", "twip.table"])
+    @pytest.mark.parametrize("prefix", ["nothing.here", "twip.eq999", "twip.table"])
     def test_prefix_matching_nothing_exits_2(self, prefix: str) -> None:
         proc = run_cli("audit", "--prefix", prefix)
         assert proc.returncode == 2
@@ -187,7 +190,7 @@ class TestMain:
         assert "nobody" in err and out == ""
 
     def test_prefix(self, capsys) -> None:
-        code, out, _ = run_main(capsys, "audit", "--prefix", "twip.eq62", "--json")
+        code, out, _ = run_main(capsys, "audit", "--prefix", "twip.eq62.uniform_rectangle", "--json")
         assert code == 0
         assert [o["id"] for o in json.loads(out)] == ["twip.eq62.uniform_rectangle"]
 

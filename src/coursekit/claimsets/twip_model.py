@@ -101,18 +101,20 @@ _FOLLOWS_NOTE = "Follows exactly from the printed equations before it."
 
 
 def _eq_claim(number: int) -> Claim:
-    c = twip.check(number)
+    # Building a claim must stay cheap: the symbolic checks run only when it is evaluated.
     published: str
     if number in twip.DEFINITIONS:
         published = _definition_text(number)
     elif number in (45, 46, 47):
         published = {45: "cos(theta_p) ~ 1", 46: "sin(theta_p) ~ theta_p", 47: "theta_p'^2 ~ 0"}[number]
     else:
-        published = twip.text(c.printed)
+        published = twip.text(twip.PUBLISHED[number])
+    principle = number in twip.DEFINITIONS or number in (45, 46, 47) or getattr(
+        twip.STEPS.get(number), "principle", False)
     verdict, cause, note = "reproduced", None, _FOLLOWS_NOTE
     if number in _DIFFERS:
         verdict, (cause, note) = "differs", _DIFFERS[number]
-    elif c.principle:
+    elif principle:
         note = _PRINCIPLE_NOTE
     if number == 14:
         note = ("Follows from Eq. (8) at no load if N is the no-load speed of the gearbox's output "
@@ -201,13 +203,12 @@ def _compare(number: int) -> Callable[[object, object], bool]:
 
 def _corrected_claim(number: int, cause: str, note: str) -> Claim:
     """Printed Eq. ``number`` against the course's derivation (downstream effect)."""
-    c = twip.check(number)
     return Claim(
         id=f"twip.eq{number}.corrected",
         source="cintra2021",
         where=f"Eq. ({number})",
         quantity=f"{_WHAT[number]}, against the course's derivation",
-        published=twip.text(c.printed),
+        published=twip.text(twip.PUBLISHED[number]),
         unit="",
         recompute=lambda: twip.text(twip.check(number).derived),
         compare=lambda _p, _r: twip.check(number).correct,
