@@ -28,6 +28,7 @@ __all__ = [
     "TWIP_VERSIONS",
     "TwipVersion",
     "coefficients",
+    "propeller_plant",
     "to_transfer_function",
     "twip_plant",
 ]
@@ -129,3 +130,26 @@ def time_constant(sys: control.TransferFunction) -> float:
     """``1 / (largest pole real part)``: how fast the unstable mode grows (s)."""
     sigma = unstable_pole(sys)
     return math.inf if sigma <= 0 else 1.0 / sigma
+
+
+PropellerVersion = Literal["printed", "identified"]
+
+
+def propeller_plant(version: str = "printed",
+                    params: "PropellerPendulumParams | None" = None) -> control.TransferFunction:
+    """teles2019's plant ``theta(s) / V(s)`` (rad per volt).
+
+    ``"printed"``: G(s) = 1.3088 / (s^2 + 0.632 s + 9.998), exactly as Section 3.1
+    prints it and as the report's designs use it. ``"identified"``: the same form
+    computed from the identified omega_n, zeta and the report's K
+    (``K/J / (s^2 + 2 zeta omega_n s + omega_n^2)``).
+    """
+    from coursekit.params import TELES2019_PRINTED_PLANT, PropellerPendulumParams
+
+    if version == "printed":
+        p = TELES2019_PRINTED_PLANT
+        return control.tf([p.b0], [1.0, p.a1, p.a0])
+    if version == "identified":
+        q = params or PropellerPendulumParams()
+        return control.tf([q.numerator], list(q.denominator))
+    raise ValueError(f"version must be 'printed' or 'identified', got {version!r}")

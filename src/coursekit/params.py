@@ -24,6 +24,8 @@ from typing import Any, Literal
 __all__ = [
     "ChassisInertiaFormula",
     "ParameterRow",
+    "PrintedSecondOrderPlant",
+    "TELES2019_PRINTED_PLANT",
     "PropellerPendulumParams",
     "TwoWheeledPendulumParams",
     "describe",
@@ -300,3 +302,25 @@ def describe(params: TwoWheeledPendulumParams | PropellerPendulumParams) -> list
             )
         )
     return rows
+
+
+@dataclass(frozen=True)
+class PrintedSecondOrderPlant:
+    """A plant ``b0 / (s^2 + a1 s + a0)`` exactly as a source prints it.
+
+    These are published numbers, kept because later sections of the source use
+    them; the claims compare each with what the identified parameters give.
+    """
+
+    b0: float
+    a1: float
+    a0: float
+    where: str
+
+    def __post_init__(self) -> None:
+        for name in ("b0", "a1", "a0"):
+            object.__setattr__(self, name, validate_positive(name, getattr(self, name)))
+
+
+#: teles2019 Section 3.1's final G(s) = 1.3088 / (s^2 + 0.632 s + 9.998), as printed.
+TELES2019_PRINTED_PLANT = PrintedSecondOrderPlant(b0=1.3088, a1=0.632, a0=9.998, where="Section 3.1")

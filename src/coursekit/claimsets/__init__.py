@@ -7,9 +7,9 @@ them in book order. Add a module here when a chapter adds claims.
 from __future__ import annotations
 
 from coursekit.claims import Claim
-from coursekit.claimsets import parameters, twip_model
+from coursekit.claimsets import discrete_pid, parameters, propeller, rootlocus_design, twip_model
 
-MODULES = (parameters, twip_model)
+MODULES = (parameters, twip_model, rootlocus_design, discrete_pid, propeller)
 
 
 def all_claims() -> list[Claim]:

@@ -13,6 +13,7 @@ from __future__ import annotations
 from coursekit.claims import Claim, Tolerance
 from coursekit.params import (
     STANDARD_GRAVITY,
+    TELES2019_PRINTED_PLANT,
     PropellerPendulumParams,
     TwoWheeledPendulumParams,
 )
@@ -203,7 +204,7 @@ def _teles_claims() -> list[Claim]:
             source="teles2019",
             where="Section 3.1",
             quantity="s coefficient of the denominator of G(s), c/J",
-            published=0.632,
+            published=TELES2019_PRINTED_PLANT.a1,
             unit="1/s",
             recompute=lambda: _prop().denominator[1],
             tolerance=Tolerance(abs=0.0005),
@@ -217,7 +218,7 @@ def _teles_claims() -> list[Claim]:
             source="teles2019",
             where="Section 3.1",
             quantity="constant term of the denominator of G(s), m g L / J",
-            published=9.998,
+            published=TELES2019_PRINTED_PLANT.a0,
             unit="1/s^2",
             recompute=lambda: _prop().denominator[2],
             tolerance=Tolerance(rel=0.001),
@@ -240,7 +241,7 @@ def _teles_claims() -> list[Claim]:
             source="teles2019",
             where="Section 3.1",
             quantity="numerator of G(s), K/J",
-            published=1.3088,
+            published=TELES2019_PRINTED_PLANT.b0,
             unit="rad/(V s^2)",
             recompute=lambda: _prop().numerator,
             tolerance=Tolerance(rel=0.002),
