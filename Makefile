@@ -14,7 +14,7 @@ PORT   ?= 8000
 export MPLBACKEND := Agg
 export PYDEVD_DISABLE_FILE_VALIDATION := 1
 
-.PHONY: book test lab serve audit lock clean venv
+.PHONY: book test lab serve audit execute lock clean venv
 
 venv: $(STAMP)
 
@@ -50,6 +50,15 @@ serve: $(STAMP)
 ## audit: recompute every published claim and compare with the book's verdicts
 audit: $(STAMP)
 	$(PY) -m coursekit audit
+
+## execute: re-run every notebook top to bottom in a fresh kernel and store its outputs
+## (after changing coursekit or a claim, so that nbval compares against fresh outputs)
+execute: $(STAMP)
+	for nb in notebooks/*.ipynb; do \
+	  echo "executing $$nb"; \
+	  $(VENV)/bin/jupyter nbconvert --to notebook --execute --inplace \
+	    --ExecutePreprocessor.timeout=600 "$$nb"; \
+	done
 
 ## lock: re-resolve requirements.lock from pyproject.toml's ranges (maintainers only)
 lock:
