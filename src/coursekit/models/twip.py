@@ -483,13 +483,16 @@ def check_all() -> dict[int, StepCheck]:
 # --------------------------------------------------------------------------------------
 # Nonlinear and linear models, transfer functions
 # --------------------------------------------------------------------------------------
+def _pair(form: str, first: int, second: int) -> tuple[sp.Eq, sp.Eq]:
+    """Two equations of Chapter 4, as printed or as the course derives them."""
+    _check_form(form)
+    source = PUBLISHED if form == "published" else derivation()
+    return source[first], source[second]
+
+
 def equations_of_motion(form: Form = "corrected") -> tuple[sp.Eq, sp.Eq]:
     """The nonlinear equations (43), (44): printed or derived."""
-    _check_form(form)
-    if form == "published":
-        return PUBLISHED[43], PUBLISHED[44]
-    eqs = derivation()
-    return eqs[43], eqs[44]
+    return _pair(form, 43, 44)
 
 
 def nonlinear_accelerations(form: Form = "corrected",
@@ -528,11 +531,7 @@ def _check_form(form: str) -> None:
 
 def laplace_equations(form: Form = "corrected") -> tuple[sp.Eq, sp.Eq]:
     """Eqs. (57), (58): printed or derived (compact constants)."""
-    _check_form(form)
-    if form == "published":
-        return PUBLISHED[57], PUBLISHED[58]
-    eqs = derivation()
-    return eqs[57], eqs[58]
+    return _pair(form, 57, 58)
 
 
 def transfer_function(form: Form = "corrected",
