@@ -647,7 +647,9 @@ class TestJsonContract:
 # The default registry
 # --------------------------------------------------------------------------
 
-LABEL = r"(Table \d+|Eq\. \(\d+(\.\d+)?\)|Fig\. \d+|Section \d+(\.\d+)*)"
+# The sources' own labels, as printed (appendices keep the thesis's Portuguese "Apêndice").
+LABEL = (r"(Table \d+|Eqs?\. \(\d+(\.\d+)?\)(-\(\d+(\.\d+)?\))?|Figs?\. \d+(-\d+)?"
+         r"|Figures? \d+(-\d+)?|Sections? \d+(\.\d+)*(-\d+(\.\d+)*)?|Apêndice [IVXL]+)")
 WHERE_RE = re.compile(rf"^{LABEL}(, {LABEL})*$")
 
 

@@ -15,6 +15,7 @@ from __future__ import annotations
 import math
 from collections.abc import Mapping
 from dataclasses import dataclass
+from functools import lru_cache
 from typing import Literal
 
 import control
@@ -114,8 +115,17 @@ def twip_plant(version: str | None = "published", *,
     p = params or TwoWheeledPendulumParams()
     fields = {k: getattr(p, k) for k in ("g", "m_p", "R", "m_r", "H", "L", "l")}
     p = TwoWheeledPendulumParams(**fields, chassis_inertia=chassis_inertia)
+    num, den = _twip_coefficients(form, input_reference, p)
+    return control.tf(list(num), list(den))
+
+
+@lru_cache(maxsize=64)
+def _twip_coefficients(form: str, input_reference: str,
+                       params: TwoWheeledPendulumParams) -> tuple[tuple[float, ...], tuple[float, ...]]:
+    """Numeric coefficients of the robot's plant (cached: SymPy is slow)."""
     expr = twip.transfer_function(form=form, input_reference=input_reference, input_quantity="wheel-rate")
-    return to_transfer_function(expr, twip.s, twip.numeric_values(p))
+    num, den = coefficients(expr, twip.s, twip.numeric_values(params))
+    return tuple(num.tolist()), tuple(den.tolist())
 
 
 def unstable_pole(sys: control.TransferFunction) -> float:

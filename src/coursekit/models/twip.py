@@ -534,6 +534,7 @@ def laplace_equations(form: Form = "corrected") -> tuple[sp.Eq, sp.Eq]:
     return _pair(form, 57, 58)
 
 
+@lru_cache(maxsize=None)
 def transfer_function(form: Form = "corrected",
                       input_reference: InputReference = "ground",
                       input_quantity: InputQuantity = "wheel-rate",
