@@ -56,6 +56,7 @@ __all__ = [
     "peak",
     "rise_time",
     "settling_time",
+    "settling_time_peak_error",
     "steady_state_error",
     "step_metrics",
 ]
@@ -208,6 +209,33 @@ def settling_time(
     d0, d1 = dev[i], dev[i + 1]
     frac = (d0 - width) / (d0 - d1) if d0 != d1 else 1.0
     return float(tt[i] + (tt[i + 1] - tt[i]) * frac)
+
+
+def settling_time_peak_error(
+    t: object,
+    y: object,
+    final_value: float | None = None,
+    threshold: float = 0.02,
+) -> float:
+    """Settling time as MATLAB R2021a's ``stepinfo`` defines it.
+
+    The error to the final value, ``e(t) = |y(t) - final_value|``, must stay
+    below ``threshold`` (2 %) of its *peak* ``max e``; the crossing is
+    interpolated as in :func:`settling_time`. ``final_value`` defaults to the last
+    sample. Unlike :func:`settling_time` this needs no step size, so it also
+    measures a response that decays from an initial jump towards a final value
+    far from the reference (cintra2021 Apêndice IX's simulation is one). Returns
+    ``t[0]`` if the response never moves (peak error 0).
+    """
+    tt, yy = _validate(t, y)
+    yf = float(yy[-1]) if final_value is None else _finite_number("final_value", final_value)
+    thr = _finite_number("threshold", threshold)
+    if not 0.0 < thr < 1.0:
+        raise ValueError(f"threshold must be in (0, 1), got {thr}")
+    peak_error = float(np.max(np.abs(yy - yf)))
+    if peak_error == 0.0:
+        return float(tt[0])
+    return settling_time(tt, yy, yf, band=thr * peak_error)
 
 
 def rise_time(
