@@ -1,0 +1,358 @@
+"""coursekit.explorer: every slider position gives a valid state; the numbers match python-control and coursekit.metrics."""
+
+from __future__ import annotations
+
+import math
+
+import control
+import numpy as np
+import pytest
+
+from coursekit import explorer, metrics
+from coursekit.claims import default_registry
+from coursekit.design import rootlocus as rl
+from coursekit.explorer import PLANT_NAMES
+
+TWIP, TWIP_CORRECTED, PROPELLER = PLANT_NAMES
+
+
+@pytest.fixture(scope="module")
+def plants():
+    return explorer.plant_choices()
+
+
+def _close_as_sets(a: np.ndarray, b: np.ndarray, tol: float) -> bool:
+    """Every root of ``a`` has one of ``b`` within ``tol`` (relative to max(1, |root|)) and vice versa."""
+    fa, fb = a[np.isfinite(a)], b[np.isfinite(b)]
+    if fa.size != fb.size:
+        return False
+    for x, y in ((fa, fb), (fb, fa)):
+        for r in x:
+            if np.min(np.abs(y - r)) > tol * max(1.0, abs(r)):
+                return False
+    return True
+
+
+# ------------------------------------------------------------------ plants and ranges
+
+
+def test_plant_choices(plants):
+    assert list(plants) == list(PLANT_NAMES)
+    for G in plants.values():
+        assert G.issiso()
+    assert np.allclose(plants[TWIP].num[0][0], [-0.84006398, 0.0], atol=1e-6)
+    assert np.allclose(plants[PROPELLER].den[0][0], [1.0, 0.632, 9.998])
+
+
+def test_defaults_start_at_the_thesis_design():
+    claims = default_registry()
+    d = explorer.default_ranges(TWIP)
+    assert d.pd_zero.value == claims.get("twip.eq74").published
+    assert d.pi_zero.value == pytest.approx(0.1)
+    assert d.gain.value == claims.get("twip.eq82").published
+    assert d.overshoot_pct.value == 10.0 and d.settling_time.value == 0.5
+
+
+@pytest.mark.parametrize("name", PLANT_NAMES)
+def test_default_ranges_contain_the_degenerate_positions(name, plants):
+    d = explorer.default_ranges(name)
+    poles = np.roots(plants[name].den[0][0])
+    for p in poles[np.abs(poles.imag) < 1e-12]:
+        assert d.pd_zero.min <= -p.real <= d.pd_zero.max  # a PD zero on a real plant pole
+    assert d.pd_zero.min <= 0.0 <= d.pd_zero.max
+    assert d.pi_zero.min <= 0.0 <= d.pi_zero.max
+    assert d.gain.min == 0.0
+    for rng in (d.pd_zero, d.pi_zero, d.gain, d.overshoot_pct, d.settling_time):
+        assert rng.min <= rng.value <= rng.max
+
+
+def test_corrected_plant_starts_at_the_procedure_redone(plants):
+    d = explorer.default_ranges(TWIP_CORRECTED)
+    again = explorer.thesis_procedure(plants[TWIP_CORRECTED], overshoot_pct=10.0, settling_time=0.5,
+                                      pi_zero=0.1)
+    assert d.pd_zero.value == pytest.approx(again["pd_zero"], abs=1e-4)
+    assert d.gain.value == pytest.approx(again["gain"], abs=1e-4)
+
+
+def test_propeller_default_reproduces_the_reported_numbers():
+    s = explorer.state_for(PROPELLER)
+    assert s.stable
+    assert s.overshoot_pct_final == pytest.approx(5.7, abs=0.1)
+    assert s.settling_time_final == pytest.approx(2.98, abs=0.05)
+
+
+def test_thesis_procedure_reproduces_section_53(plants):
+    d = explorer.thesis_procedure(plants[TWIP], overshoot_pct=10.0, settling_time=0.5, pi_zero=0.1)
+    assert d["pd_zero"] == pytest.approx(5.3277, abs=1e-4)
+    assert d["gain"] == pytest.approx(1.7924, abs=1e-4)
+
+
+# ------------------------------------------------------------------ every slider position
+
+
+def _grid(G: control.TransferFunction) -> list[dict[str, float]]:
+    poles = np.roots(G.den[0][0])
+    real = [float(-p.real) for p in poles if abs(p.imag) < 1e-12]
+    num = np.trim_zeros(np.asarray(G.num[0][0], dtype=float), "f")
+    den = np.asarray(G.den[0][0], dtype=float)
+    singular = [float(-den[0] / num[0])] if num.size == den.size else []
+    zeros = [0.0, 5.3277, 8.0, -3.0, *real]  # 8.0: right under the design pole -8 +- j10.9
+    gains = [0.0, 1e-9, 1.7924, 1e4, -2.0, *singular]
+    out = []
+    for z in zeros:
+        for zi in (0.0, 0.1, z):
+            for k in gains:
+                out.append({"pd_zero": z, "pi_zero": zi, "gain": k})
+    return out
+
+
+@pytest.mark.parametrize("name", PLANT_NAMES)
+def test_every_slider_position_gives_a_state(name, plants):
+    G = plants[name]
+    for kw in _grid(G):
+        s = explorer.update(G, overshoot_pct=10.0, settling_time=0.5, t_final=2.0, n_gains=40,
+                            n_samples=101, **kw)
+        assert isinstance(s, explorer.ExplorerState)
+        assert s.locus.shape == (s.locus_gains.size, 3)
+        assert np.all(np.isfinite(s.locus) | np.isinf(s.locus.real))  # finite, or a pole at infinity
+        assert s.t.shape == s.y.shape == (101,)
+        for x in (s.overshoot_pct_measured, s.settling_time_measured, s.steady_state_error,
+                  s.final_value, s.angle_deficiency_deg, s.overshoot_pct_final, s.settling_time_final):
+            assert isinstance(x, float)
+        if s.io_stable:
+            assert np.all(np.isfinite(s.y))
+            assert math.isfinite(s.overshoot_pct_measured) and math.isfinite(s.final_value)
+        else:
+            assert math.isnan(s.overshoot_pct_measured) and math.isinf(s.settling_time_measured)
+            assert any("unstable" in f or "improper" in f for f in s.flags)
+        assert isinstance(s.summary(), str)
+
+
+def test_degenerate_positions_are_flagged(plants):
+    G = plants[TWIP]
+    base = {"overshoot_pct": 10.0, "settling_time": 0.5, "t_final": 2.0}
+    a = float(-G.den[0][0][-1])
+    # a PD zero on the plant's unstable pole: the step response looks stable, the loop is not
+    s = explorer.update(G, pd_zero=-math.sqrt(a), pi_zero=0.1, gain=1.0, **base)
+    assert s.io_stable and not s.stable
+    assert np.any(np.isclose(s.hidden_poles, math.sqrt(a)))
+    assert any("unstable" in f for f in s.flags)
+    # the thesis's own loop: the PI pole cancels the plant zero at s = 0 (marginal hidden pole)
+    s = explorer.update(G, pd_zero=5.3277, pi_zero=0.1, gain=1.7924, **base)
+    assert s.io_stable and not s.stable and np.any(s.hidden_poles == 0)
+    assert any("marginal" in f for f in s.flags)
+    # gain 0: no feedback, output 0
+    s = explorer.update(G, pd_zero=5.3277, pi_zero=0.1, gain=0.0, **base)
+    assert np.all(s.y == 0) and any("K = 0" in f for f in s.flags)
+    # the gain where the leading coefficient vanishes: improper, no response
+    b = -float(G.num[0][0][0])
+    s = explorer.update(G, pd_zero=5.3277, pi_zero=0.1, gain=1.0 / b, **base)
+    assert np.all(np.isnan(s.y)) and any("improper" in f for f in s.flags)
+    # an unstable loop (a gain below 1/b)
+    s = explorer.update(G, pd_zero=5.3277, pi_zero=0.1, gain=0.5, **base)
+    assert not s.io_stable and max(s.closed_loop_poles.real) > 0
+
+
+def test_design_pole_on_an_open_loop_pole_gives_nan_deficiency():
+    pole = complex(explorer.specs.design_pole(10.0, 0.5))
+    G = control.tf([1.0], np.poly([pole, pole.conjugate()]).real)
+    s = explorer.update(G, pd_zero=1.0, pi_zero=0.1, gain=1.0, overshoot_pct=10.0, settling_time=0.5)
+    assert math.isnan(s.angle_deficiency_deg)
+    assert any("angle deficiency undefined" in f for f in s.flags)
+
+
+def test_unstable_response_overflow_never_raises(plants):
+    G = plants[TWIP]
+    s = explorer.update(G, pd_zero=5.3277, pi_zero=0.1, gain=0.5, overshoot_pct=10.0,
+                        settling_time=0.5, t_final=200.0)
+    assert not s.io_stable
+    assert any("overflow" in f for f in s.flags)
+
+
+# ------------------------------------------------------------------ programmer errors
+
+
+@pytest.mark.parametrize("param", ["pd_zero", "pi_zero", "gain", "overshoot_pct", "settling_time",
+                                   "t_final"])
+def test_nan_raises_naming_the_parameter(param, plants):
+    kw = {"pd_zero": 5.3277, "pi_zero": 0.1, "gain": 1.7924, "overshoot_pct": 10.0,
+          "settling_time": 0.5, "t_final": 1.0, param: float("nan")}
+    with pytest.raises(ValueError, match=param):
+        explorer.update(plants[TWIP], **kw)
+
+
+def test_bad_inputs_raise(plants):
+    G = plants[TWIP]
+    kw = {"pd_zero": 5.3277, "pi_zero": 0.1, "gain": 1.7924, "overshoot_pct": 10.0, "settling_time": 0.5}
+    mimo = control.ss(np.eye(2), np.eye(2), np.eye(2), np.zeros((2, 2)))
+    with pytest.raises(ValueError, match="plant"):
+        explorer.update(mimo, **kw)
+    with pytest.raises(ValueError, match="plant"):
+        explorer.update("G", **kw)
+    with pytest.raises(ValueError, match="gain_sign"):
+        explorer.update(G, gain_sign=0, **kw)
+    with pytest.raises(ValueError, match="settling_time"):
+        explorer.update(G, **{**kw, "settling_time": 0.0})
+    with pytest.raises(ValueError, match="overshoot_pct"):
+        explorer.update(G, **{**kw, "overshoot_pct": 0.0})
+    with pytest.raises(ValueError, match="pd_zero"):
+        explorer.update(G, **{**kw, "pd_zero": math.inf})
+    with pytest.raises(ValueError, match="plant_name"):
+        explorer.default_ranges("no such plant")
+
+
+# ------------------------------------------------------------------ agreement with python-control
+
+
+@pytest.mark.parametrize("name", PLANT_NAMES)
+@pytest.mark.parametrize("gain_sign", [1, -1])
+@pytest.mark.parametrize("zeros", [(5.3277, 0.1), (0.0, 0.1), (2.0, 2.0), (-3.0, 0.5)])
+def test_locus_equals_root_locus_map(name, gain_sign, zeros, plants):
+    G = plants[name]
+    s = explorer.update(G, pd_zero=zeros[0], pi_zero=zeros[1], gain=gain_sign * 1.5,
+                        overshoot_pct=10.0, settling_time=0.5, gain_sign=gain_sign)
+    assert s.locus_gains[0] == 0.0 and np.all(np.sign(s.locus_gains[1:]) == gain_sign)
+    ref = control.root_locus_map(control.tf(s.loop_num, s.loop_den), s.locus_gains).loci
+    assert ref.shape == s.locus.shape
+    for mine, theirs in zip(s.locus, ref):
+        assert _close_as_sets(mine, theirs, 1e-6)
+    # and the loop is the controller times the plant, as python-control builds it
+    L = rl.pid_from_zeros(zeros[0], zeros[1], 1.0) * G
+    assert np.allclose(np.polymul(L.num[0][0], [1.0]), s.loop_num)
+    assert np.allclose(L.den[0][0], s.loop_den)
+
+
+def test_closed_loop_poles_and_response_match_python_control(plants):
+    G = plants[TWIP]
+    s = explorer.update(G, pd_zero=5.3277, pi_zero=0.1, gain=1.7924, overshoot_pct=10.0,
+                        settling_time=0.5, t_final=2.0)
+    C = rl.pid(*rl.pid_gains(5.3277, 0.1, 1.7924))
+    T = rl.closed_loop(G, C)  # cancels the common factor s, as explorer does
+    assert _close_as_sets(np.roots(s.cl_den), control.poles(T), 1e-8)
+    assert _close_as_sets(s.closed_loop_poles[np.abs(s.closed_loop_poles) > 1e-9], control.poles(T), 1e-8)
+    y_ref = np.squeeze(control.step_response(T, s.t).outputs)
+    assert np.max(np.abs(s.y - y_ref)) < 1e-9
+    assert s.final_value == pytest.approx(float(control.dcgain(T)), rel=1e-12)
+
+
+@pytest.mark.parametrize("name", PLANT_NAMES)
+def test_step_response_matches_python_control(name, plants):
+    s = explorer.state_for(name)
+    T = control.tf(s.cl_num, s.cl_den)
+    y_ref = np.squeeze(control.step_response(T, s.t).outputs)
+    assert np.max(np.abs(s.y - y_ref)) < 1e-8 * max(1.0, np.max(np.abs(y_ref)))
+
+
+@pytest.mark.parametrize("name", PLANT_NAMES)
+def test_metrics_equal_coursekit_metrics(name):
+    s = explorer.state_for(name)
+    m = metrics.step_metrics(s.t, s.y, 1.0)
+    assert s.overshoot_pct_measured == m.overshoot_pct
+    assert s.settling_time_measured == m.settling_time
+    assert s.steady_state_error == m.steady_state_error
+    assert s.overshoot_pct_final == metrics.overshoot_pct(s.t, s.y, s.final_value)
+    assert s.settling_time_final == metrics.settling_time(s.t, s.y, s.final_value)
+
+
+def test_thesis_loop_numbers_match_the_claims():
+    claims = default_registry()
+    s = explorer.state_for(TWIP)
+    assert s.y[0] == pytest.approx(claims.get("twip.eq89").published, abs=1e-3)
+    assert s.overshoot_pct_measured == pytest.approx(197.7, abs=0.1)
+    assert s.steady_state_error_exact == pytest.approx(0.9913, abs=1e-4)
+    assert s.settling_time_final == pytest.approx(1.19, abs=0.01)
+    assert s.angle_deficiency_deg == pytest.approx(0.34, abs=0.01)
+    assert s.rules_sign == -1 == rl.rule_sign(explorer.plant_choices()[TWIP])
+    assert s.pid_gains == pytest.approx((9.7289, 0.9549, 1.7924), abs=1e-3)
+
+
+def test_requirement_region():
+    zeta, sigma = explorer.requirement_region(10.0, 0.5)
+    assert sigma == pytest.approx(-8.0)
+    pd = explorer.specs.design_pole(10.0, 0.5)
+    inside = explorer.in_region(np.array([pd, pd.conjugate(), pd - 1.0, -20.0 + 0j]), zeta, sigma)
+    outside = explorer.in_region(np.array([pd + 0.5, pd + 2j, 1.0 + 0j, np.inf + 0j]), zeta, sigma)
+    assert inside.all() and not outside.any()
+
+
+def test_step_response_helper_is_exact_for_a_first_order_lag():
+    t = np.linspace(0.0, 3.0, 301)
+    y = explorer.step_response(np.array([2.0]), np.array([1.0, 2.0]), t)
+    assert np.allclose(y, 1.0 - np.exp(-2.0 * t), atol=1e-13)
+    assert np.allclose(explorer.step_response(np.array([3.0]), np.array([1.5]), t), 2.0)
+
+
+# ------------------------------------------------------------------ the live widget (thin layer)
+
+
+def test_widget_events_call_update_and_never_raise(monkeypatch):
+    pytest.importorskip("ipywidgets")
+    from coursekit import widgets
+
+    calls = []
+
+    def spy(plant, **kw):
+        calls.append(kw)
+        return explorer.update(plant, **kw)
+
+    box = widgets.root_locus_explorer(TWIP, update=spy)
+    sliders, message = box._coursekit_sliders, box._coursekit_message
+    assert set(sliders) == {"pd_zero", "pi_zero", "gain", "overshoot_pct", "settling_time"}
+    n = len(calls)
+    for value in (0.0, -9.56, 9.56):
+        sliders["pd_zero"].value = value
+    sliders["pi_zero"].value = 0.0
+    sliders["gain"].value = 0.0
+    sliders["gain"].value = 1.19
+    assert len(calls) == n + 6
+    assert calls[-1]["gain"] == pytest.approx(1.19)
+    assert "could not update" not in message.value and "UNSTABLE" in message.value
+
+
+    # an update function that fails: the message shows it, the slider event does not raise
+    fail = {"on": False}
+
+    def flaky(plant, **kw):
+        if fail["on"]:
+            raise RuntimeError("boom")
+        return explorer.update(plant, **kw)
+
+    box4 = widgets.root_locus_explorer(TWIP, update=flaky)
+    fail["on"] = True
+    box4._coursekit_sliders["gain"].value = 2.0
+    assert "could not update" in box4._coursekit_message.value
+    assert "boom" in box4._coursekit_message.value
+
+
+def test_widget_toggle_and_reset():
+    pytest.importorskip("ipywidgets")
+    from coursekit import widgets
+
+    box = widgets.root_locus_explorer(TWIP)
+    toggle, reset = box.children[1].children
+    toggle.value = "corrected"  # the thesis's controller on the corrected plant
+    assert "UNSTABLE" in box._coursekit_message.value
+    reset.click()
+    d = explorer.default_ranges(TWIP_CORRECTED)
+    assert box._coursekit_sliders["pd_zero"].value == pytest.approx(d.pd_zero.value)
+    assert "UNSTABLE" not in box._coursekit_message.value
+    prop = widgets.root_locus_explorer(PROPELLER)
+    assert len(prop.children[1].children) == 1  # no robot-plant toggle on the propeller
+
+
+def test_live_explorer_prints_a_note_without_a_jupyter_server(monkeypatch, capsys):
+    from coursekit import widgets
+
+    monkeypatch.delenv(widgets.LIVE_ENV, raising=False)
+    monkeypatch.delenv("JPY_SESSION_NAME", raising=False)
+    assert widgets.live_explorer(TWIP) is None
+    assert "needs a running Jupyter kernel" in capsys.readouterr().out
+    monkeypatch.setenv("JPY_SESSION_NAME", "notebooks/05_root_locus_design.ipynb")
+    monkeypatch.setattr(widgets, "_parent_command", lambda: "python -m jupyter nbconvert --execute")
+    assert not widgets.live_kernel()  # nbconvert sets JPY_SESSION_NAME too, but has no frontend
+    monkeypatch.setattr(widgets, "_parent_command", lambda: "/usr/bin/python3 .venv/bin/jupyter-lab")
+    assert widgets.live_kernel()
+    monkeypatch.setenv(widgets.LIVE_ENV, "1")
+    assert widgets.live_kernel()
+    monkeypatch.setenv(widgets.LIVE_ENV, "0")
+    assert not widgets.live_kernel()
