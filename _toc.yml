@@ -15,6 +15,14 @@ parts:
       - file: notebooks/02_twip_newton_euler
       - file: notebooks/03_twip_linearization
       - file: notebooks/04_twip_open_closed_loop
+  - caption: Control of the robot
+    chapters:
+      - file: notebooks/05_root_locus_design
+      - file: notebooks/06_discrete_pid
+  - caption: The propeller pendulum
+    chapters:
+      - file: notebooks/07_propeller_model
+      - file: notebooks/08_propeller_tuning
   - caption: Reference
     chapters:
       - file: book/errata

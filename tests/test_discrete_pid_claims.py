@@ -1,4 +1,4 @@
-"""The claims of chapter 7 (coursekit.claimsets.discrete_pid).
+"""The claims of chapter 6 (coursekit.claimsets.discrete_pid).
 
 Every claim's computed verdict must be the asserted one; the printed equations
 are checked here a second way, by a SymPy derivation written independently of

@@ -1,4 +1,4 @@
-"""coursekit.studies: every number of chapter 7, recomputed another way.
+"""coursekit.studies: every number of chapter 6, recomputed another way.
 
 The independent routes: python-control's ``sample_system(..., 'zoh')`` and
 ``feedback`` for the sampled loop; hand-written characteristic polynomials for

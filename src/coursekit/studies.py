@@ -1,6 +1,6 @@
-"""The studies behind chapter 7: the discrete PID on the identified plants.
+"""The studies behind chapter 6: the discrete PID on the identified plants.
 
-Everything chapter 7 shows is computed here, by pure functions of the plant,
+Everything chapter 6 shows is computed here, by pure functions of the plant,
 the gains and the sample time; the notebook only calls them and the tests
 check them. The loop studied is the sampled-data loop of
 :mod:`coursekit.simulate` (zero-order hold, the Section 5.4 difference

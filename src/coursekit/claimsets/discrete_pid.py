@@ -1,4 +1,4 @@
-"""Claims of chapter 7, the discrete PID: cintra2021 Section 5.4, Apêndices IX-XIII, Figs. 43-46,
+"""Claims of chapter 6, the discrete PID: cintra2021 Section 5.4, Apêndices IX-XIII, Figs. 43-46,
 and teles2019's PID run as a discrete controller.
 
 Three groups:
@@ -12,7 +12,7 @@ Three groups:
 * **What the discretization does**, on the sampled-data loop the hardware
   has (ZOH plant, the Eq. (102) controller, 5 ms), for the published plant
   (Eq. (64)) and the corrected one, and what the firmware really runs.
-* **Chapter 7's figures**: the measured curves are not available, so what
+* **The thesis's Chapter 7 figures**: the measured curves are not available, so what
   they show is ``not-checkable``; what their text says about the simulation
   (Apêndice IX) and about the firmware can be checked.
 
