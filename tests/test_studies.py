@@ -416,3 +416,28 @@ def test_figures_draw() -> None:
 def test_bad_inputs_raise_naming_the_parameter(call, name: str) -> None:
     with pytest.raises(ValueError, match=name):
         call()
+
+
+# ---------------------------------------------------------------- chapter endings
+def test_twip_discrete_summary_matches_loop_poles():
+    from coursekit.simulate import loop_poles
+
+    table = S.twip_discrete_summary(0.005)
+    assert [r[0] for r in table.rows] == list(S.TWIP_VERSIONS)
+    for version, radius, stable in table.rows:
+        lp = loop_poles(twip_plant(version), S.THESIS_PID, 0.005)
+        assert float(radius) == pytest.approx(float(lp.radius[0]), abs=6e-4)
+        assert stable == ("yes" if lp.radius[0] < 1 else "no")
+    assert all(row[2] == "no" for row in table.rows)  # chapter 6: no version is stable at 5 ms
+
+
+def test_propeller_discrete_designs_rows_agree_with_direct_study():
+    table = S.propeller_discrete_designs(0.02)
+    report = table.rows[0]
+    st = S.discrete_pid_study(propeller_plant("printed"), S.PROPELLER_PID, 0.02, 30.0)
+    assert report[2] == ("yes" if st.stable else "no")
+    assert float(report[3]) == pytest.approx(st.metrics.overshoot_pct, abs=0.006)
+    assert float(report[4]) == pytest.approx(st.metrics.settling_time, abs=0.006)
+    assert len(table.rows) == 2
+    with pytest.raises(ValueError, match="sample_time"):
+        S.propeller_discrete_designs(0.0)

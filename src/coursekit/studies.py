@@ -59,7 +59,7 @@ from coursekit.discrete import (
     validate_gain,
     validate_sample_time,
 )
-from coursekit.display import Markdown
+from coursekit.display import Markdown, Table
 from coursekit.lti import TWIP_VERSIONS, propeller_plant, twip_plant
 from coursekit.metrics import settling_time_peak_error, step_metrics
 from coursekit.simulate import (
@@ -1144,3 +1144,36 @@ def figure_propeller(study: SampleTimeStudy, curve: tuple[np.ndarray, np.ndarray
     ax2.legend(fontsize="x-small")
     return fig
 
+
+
+# ---------------------------------------------------------------- chapter endings
+def twip_discrete_summary(sample_time: float = THESIS_SAMPLE_TIME) -> Table:
+    """The thesis's PID at ``sample_time`` on every version of the robot's plant: how the
+    chapters on the robot end (the full study is chapter 6)."""
+    rows = []
+    for version in TWIP_VERSIONS:
+        st = twip_thesis_loop(version, sample_time)
+        rows.append([version, f"{st.radius:.3f}", "yes" if st.stable else "no"])
+    return Table(["plant version", "largest |z| of the closed loop", "stable"], rows,
+                 caption=f"Thesis PID (Eqs. (86)-(88)), zero-order hold, T = {sample_time * 1000:g} ms")
+
+
+def propeller_discrete_designs(sample_time: float | None = None, t_final: float = 30.0) -> Table:
+    """The report's PID and the course's pole-placement PID, run as discrete PIDs on the
+    printed plant at ``sample_time`` (default: :func:`propeller_rate_choice`)."""
+    from coursekit.design import tuning
+
+    T = propeller_rate_choice().chosen if sample_time is None else validate_sample_time(sample_time)
+    course = next(d for d in tuning.designs()
+                  if d.by == "course" and d.method == "PID by pole placement" and "third pole" in d.controller)
+    candidates = {"teles2019 PID (Sections 3.6, 4.3)": PROPELLER_PID,
+                  "course PID by pole placement": (course.law.kp, course.law.ki, course.law.kd)}
+    rows = []
+    for name, gains in candidates.items():
+        st = discrete_pid_study(propeller_plant("printed"), gains, T, t_final, label=name)
+        m = st.metrics
+        meets = st.stable and all(PROPELLER_REQUIREMENTS.met_by(m).values())
+        rows.append([name, f"{gains[0]:.4g}, {gains[1]:.4g}, {gains[2]:.4g}", "yes" if st.stable else "no",
+                     f"{m.overshoot_pct:.2f}", f"{m.settling_time:.2f}", "yes" if meets else "no"])
+    return Table(["design", "Kp, Ki, Kd", "stable", "overshoot (%)", "settling (s)", "meets requirement"],
+                 rows, caption=f"Discrete PID on G(s) as printed, zero-order hold, T = {T * 1000:g} ms")

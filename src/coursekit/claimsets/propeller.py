@@ -412,7 +412,7 @@ def _frequency_and_rl_claims() -> list[Claim]:
     return [
         _claim("prop.s34.gains", "Section 3.4", "PID gains tuned with rltool (Figure 7)", "not printed", "",
                "not-checkable", "Neither Section 3.4 nor Section 4.1 prints Kp, Ki, Kd; Figure 7 only shows the "
-               "locus. A later chapter designs a root-locus PID for this plant."),
+               "locus. Chapter 5's explorer designs a root-locus PID for this plant."),
         _claim("prop.s35.no_crossover", "Section 3.5", "what the plant's Bode diagram shows",
                "no gain crossover and no phase crossover", "", "reproduced",
                "|G(j omega)| peaks at 0.658 (-3.6 dB) near 3.13 rad/s, so it never reaches 0 dB (no phase "

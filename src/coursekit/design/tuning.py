@@ -918,7 +918,7 @@ def designs(plant: object = None) -> list[Design]:
           "on the model: " + ("no finite ultimate gain, method does not apply" if ug is None
                               else f"Kcr = {ug.k_cr:.4g}, Pcr = {ug.p_cr:.4g} s")),
         D("PID by root locus", "3.4, 4.1", "teles2019", "gains not printed (reported 5.7 %, 2.98 s)",
-          note="a later chapter designs it"),
+          note="chapter 5's explorer finds one"),
         D("Frequency response", "3.5", "teles2019", "declared impossible"),
         D("Frequency response", "3.5", "course",
           f"PID, crossover {FR_CROSSOVER:g} rad/s, PM {FR_PHASE_MARGIN:g} deg: {_fmt_pid(fr)}", fr),
@@ -930,7 +930,7 @@ def designs(plant: object = None) -> list[Design]:
         D("Pole cancellation", "3.7", "course",
           f"PID zeros on the plant poles, closed-loop pole {-sigma:.3g}: " + _fmt_pid(cancel), cancel),
         D("Lead-lag by root locus", "3.8", "teles2019", "no design found",
-          note="a later chapter explores the root locus"),
+          note="chapter 5's explorer shows the root locus"),
         D("Lead-lag by pole placement", "3.9, 4.4", "teles2019", "printed: " + _fmt_lead_lag(REPORT_LEAD_LAG),
           REPORT_LEAD_LAG),
         D("Lead-lag by pole placement", "3.9", "course",
