@@ -17,11 +17,13 @@ Environment variables (for developers; CI sets neither):
 from __future__ import annotations
 
 import os
+import shutil
 import subprocess
 import sys
 import time
 from dataclasses import dataclass
 from pathlib import Path
+from typing import Any
 
 import pytest
 
@@ -75,3 +77,62 @@ def built_book() -> BookBuild:
     if os.environ.get("COURSEKIT_REUSE_BUILD") == "1" and (html_dir / "index.html").is_file():
         return BookBuild(output, html_dir, None, "", 0.0, reused=True)
     return build_book(output)
+
+
+# --------------------------------------------------------------- headless Chromium
+CHROMIUM_PATH = "/usr/bin/chromium"
+CHROMIUM_ARGS = [
+    "--headless",
+    "--no-sandbox",
+    "--disable-gpu",
+    "--disable-background-networking",
+    "--disable-component-update",
+    "--disable-sync",
+    "--no-first-run",
+    "--disable-quic",
+]
+
+@dataclass
+class Chromium:
+    browser: Any = None
+    missing: str | None = None  # set when Chromium or Playwright is absent
+
+    def require(self) -> Any:
+        if self.missing:
+            if os.environ.get("CI"):
+                pytest.fail(f"{self.missing} (CI is set, so this is a failure, not a skip)",
+                            pytrace=False)
+            pytest.skip(self.missing)
+        return self.browser
+
+
+def _find_chromium() -> str | None:
+    if Path(CHROMIUM_PATH).is_file():
+        return CHROMIUM_PATH
+    return shutil.which("chromium")
+
+
+@pytest.fixture(scope="session")
+def chromium():
+    """One headless Chromium for the session (or the reason there is none)."""
+    hint = ("install it with `apt-get install chromium` (the Debian package; "
+            "`playwright install` needs the internet) and `pip install playwright`")
+    try:
+        from playwright.sync_api import sync_playwright
+    except ImportError:
+        yield Chromium(missing=f"the playwright Python package is not importable: {hint}")
+        return
+    executable = _find_chromium()
+    if executable is None:
+        yield Chromium(missing=f"Chromium not found at {CHROMIUM_PATH} or on PATH: {hint}")
+        return
+    playwright = sync_playwright().start()
+    try:
+        browser = playwright.chromium.launch(
+            executable_path=executable, headless=True, args=CHROMIUM_ARGS)
+        try:
+            yield Chromium(browser=browser)
+        finally:
+            browser.close()
+    finally:
+        playwright.stop()

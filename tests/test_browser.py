@@ -41,17 +41,7 @@ import yaml
 
 ROOT = Path(__file__).resolve().parent.parent
 
-CHROMIUM_PATH = "/usr/bin/chromium"
-CHROMIUM_ARGS = [
-    "--headless",
-    "--no-sandbox",
-    "--disable-gpu",
-    "--disable-background-networking",
-    "--disable-component-update",
-    "--disable-sync",
-    "--no-first-run",
-    "--disable-quic",
-]
+from conftest import CHROMIUM_ARGS, CHROMIUM_PATH, Chromium  # noqa: E402,F401  (one browser per session)
 VIEWPORT = {"width": 1280, "height": 900}
 TIMEOUT_MS = 20_000
 MATHJAX_START_TIMEOUT_MS = 5_000
@@ -200,52 +190,6 @@ def site(built_book: Any):
         server.shutdown()
         server.server_close()
         thread.join(timeout=10)
-
-
-@dataclass
-class Chromium:
-    browser: Any = None
-    missing: str | None = None  # set when Chromium or Playwright is absent
-
-    def require(self) -> Any:
-        if self.missing:
-            if os.environ.get("CI"):
-                pytest.fail(f"{self.missing} (CI is set, so this is a failure, not a skip)",
-                            pytrace=False)
-            pytest.skip(self.missing)
-        return self.browser
-
-
-def _find_chromium() -> str | None:
-    if Path(CHROMIUM_PATH).is_file():
-        return CHROMIUM_PATH
-    return shutil.which("chromium")
-
-
-@pytest.fixture(scope="session")
-def chromium():
-    """One headless Chromium for the session (or the reason there is none)."""
-    hint = ("install it with `apt-get install chromium` (the Debian package; "
-            "`playwright install` needs the internet) and `pip install playwright`")
-    try:
-        from playwright.sync_api import sync_playwright
-    except ImportError:
-        yield Chromium(missing=f"the playwright Python package is not importable: {hint}")
-        return
-    executable = _find_chromium()
-    if executable is None:
-        yield Chromium(missing=f"Chromium not found at {CHROMIUM_PATH} or on PATH: {hint}")
-        return
-    playwright = sync_playwright().start()
-    try:
-        browser = playwright.chromium.launch(
-            executable_path=executable, headless=True, args=CHROMIUM_ARGS)
-        try:
-            yield Chromium(browser=browser)
-        finally:
-            browser.close()
-    finally:
-        playwright.stop()
 
 
 # ----------------------------------------------------------------------- the check

@@ -74,23 +74,12 @@ def _missing(reason: str) -> None:
 
 
 @pytest.fixture(scope="module")
-def browser():
-    try:
-        from playwright.sync_api import sync_playwright
-    except ImportError:
-        _missing("the playwright Python package is not importable (pip install playwright)")
-    executable = CHROMIUM_PATH if Path(CHROMIUM_PATH).is_file() else shutil.which("chromium")
-    if executable is None:
-        _missing(f"Chromium not found at {CHROMIUM_PATH} or on PATH (apt-get install chromium)")
-    pw = sync_playwright().start()
-    try:
-        b = pw.chromium.launch(executable_path=executable, headless=True, args=CHROMIUM_ARGS)
-        try:
-            yield b
-        finally:
-            b.close()
-    finally:
-        pw.stop()
+def browser(chromium: Any):
+    """The session's one headless Chromium (tests/conftest.py): two Playwright sync
+    drivers cannot run in one thread."""
+    if chromium.missing:
+        _missing(chromium.missing)
+    return chromium.browser
 
 
 class _Watch:
