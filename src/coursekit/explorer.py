@@ -282,18 +282,9 @@ def _nice_step(span: float) -> float:
 # ------------------------------------------------------------------- validation
 
 
-def _finite(name: str, value: object) -> float:
-    if isinstance(value, bool):
-        raise ValueError(f"{name} must be a number, got a bool")
-    try:
-        v = float(value)  # type: ignore[arg-type]
-    except (TypeError, ValueError) as exc:
-        raise ValueError(f"{name} must be a number, got {value!r}") from exc
-    if math.isnan(v):
-        raise ValueError(f"{name} must be a number, got NaN")
-    if math.isinf(v):
-        raise ValueError(f"{name} must be finite, got {v}")
-    return v
+from coursekit.metrics import _finite_number  # noqa: E402
+
+_finite = _finite_number  # one validator for numbers, shared with coursekit.metrics
 
 
 def _plant_coefficients(plant: object) -> tuple[np.ndarray, np.ndarray]:

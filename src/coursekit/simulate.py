@@ -666,6 +666,27 @@ def max_stable_sample_time(
     grid = np.linspace(lo_t, hi_t, int(n_grid))
     radius = loop_poles_radius_over_sample_times(plant, gains3, grid)
     stable = radius < 1.0
+    intervals, limit = stable_intervals(grid, stable, edge)
+    return SampleTimeLimit(limit, grid, radius, tuple(intervals))
+
+
+def loop_poles_radius_over_sample_times(
+    plant: control.TransferFunction | control.StateSpace,
+    gains: Sequence[float],
+    sample_times: Sequence[float] | np.ndarray,
+) -> np.ndarray:
+    """Largest gain-dependent ``|pole|`` (:attr:`LoopPoles.radius`) at each sample time."""
+    abc = as_siso_state_space(plant)
+    gains3 = _gain_triple(gains)
+    times = [validate_sample_time(T) for T in np.asarray(sample_times, dtype=float).reshape(-1)]
+    return np.array([_loop_poles(abc, gains3, T, 1e-8).radius[0] for T in times])
+
+
+def stable_intervals(grid: np.ndarray, stable: np.ndarray,
+                     edge: "Callable[[float, float], float]") -> tuple[list[tuple[float, float]], float | None]:
+    """Intervals of ``grid`` where ``stable`` holds, with each boundary refined by
+    ``edge(a, b)``; and the stability limit: ``None`` if the first grid point is
+    unstable, ``inf`` if every point is stable, else the end of the first interval."""
     intervals: list[tuple[float, float]] = []
     start: float | None = float(grid[0]) if stable[0] else None
     for j in range(1, grid.size):
@@ -683,16 +704,4 @@ def max_stable_sample_time(
         limit = math.inf
     else:
         limit = intervals[0][1]
-    return SampleTimeLimit(limit, grid, radius, tuple(intervals))
-
-
-def loop_poles_radius_over_sample_times(
-    plant: control.TransferFunction | control.StateSpace,
-    gains: Sequence[float],
-    sample_times: Sequence[float] | np.ndarray,
-) -> np.ndarray:
-    """Largest gain-dependent ``|pole|`` (:attr:`LoopPoles.radius`) at each sample time."""
-    abc = as_siso_state_space(plant)
-    gains3 = _gain_triple(gains)
-    times = [validate_sample_time(T) for T in np.asarray(sample_times, dtype=float).reshape(-1)]
-    return np.array([_loop_poles(abc, gains3, T, 1e-8).radius[0] for T in times])
+    return intervals, limit

@@ -63,6 +63,7 @@ from coursekit.display import Markdown, Table
 from coursekit.lti import TWIP_VERSIONS, propeller_plant, twip_plant
 from coursekit.metrics import settling_time_peak_error, step_metrics
 from coursekit.simulate import (
+    stable_intervals,
     LoopResult,
     as_siso_state_space,
     loop_poles,
@@ -608,23 +609,7 @@ def stability_limit(plant: control.TransferFunction, gains: Sequence[float], *, 
                 b = mid
         return a if sa else b
 
-    intervals: list[tuple[float, float]] = []
-    start: float | None = float(grid[0]) if stable[0] else None
-    for j in range(1, grid.size):
-        if stable[j] and not stable[j - 1]:
-            start = edge(float(grid[j - 1]), float(grid[j]))
-        elif stable[j - 1] and not stable[j]:
-            assert start is not None
-            intervals.append((start, edge(float(grid[j - 1]), float(grid[j]))))
-            start = None
-    if start is not None:
-        intervals.append((start, float(grid[-1])))
-    if not stable[0]:
-        limit: float | None = None
-    elif stable.all():
-        limit = math.inf
-    else:
-        limit = intervals[0][1]
+    intervals, limit = stable_intervals(grid, stable, edge)
     small = small_sample_time_limit(plant, g, error_sign=sign)
     return StabilityLimit(label, limit, tuple(intervals), lo, hi, grid, radius, small)
 

@@ -78,15 +78,7 @@ COINCIDENCE_RTOL = 1e-9
 
 
 # ------------------------------------------------------------------ validation
-def _real(name: str, value: object) -> float:
-    if isinstance(value, bool) or not isinstance(value, Real):
-        raise ValueError(f"{name} must be a real number, got {value!r}")
-    v = float(value)
-    if math.isnan(v):
-        raise ValueError(f"{name} must be a number, got NaN")
-    if math.isinf(v):
-        raise ValueError(f"{name} must be finite, got {v}")
-    return v
+from coursekit.design.specs import _real  # noqa: E402  (one validator, shared)
 
 
 def _point(value: object, name: str = "point") -> complex:
