@@ -28,10 +28,8 @@ from __future__ import annotations
 import functools
 import os
 import shutil
-import threading
 from dataclasses import dataclass, field
 from html.parser import HTMLParser
-from http.server import SimpleHTTPRequestHandler, ThreadingHTTPServer
 from pathlib import Path, PurePosixPath
 from typing import Any
 from urllib.parse import unquote, urljoin, urlsplit
@@ -41,7 +39,7 @@ import yaml
 
 ROOT = Path(__file__).resolve().parent.parent
 
-from conftest import CHROMIUM_ARGS, CHROMIUM_PATH, Chromium  # noqa: E402,F401  (one browser per session)
+from conftest import CHROMIUM_ARGS, CHROMIUM_PATH, Chromium, serve_directory  # noqa: E402,F401
 VIEWPORT = {"width": 1280, "height": 900}
 TIMEOUT_MS = 20_000
 MATHJAX_START_TIMEOUT_MS = 5_000
@@ -153,11 +151,6 @@ class Site:
             pytest.fail(self.problem, pytrace=False)
 
 
-class _QuietHandler(SimpleHTTPRequestHandler):
-    def log_message(self, format: str, *args: Any) -> None:  # noqa: A002
-        pass
-
-
 def _build_problem(built_book: Any) -> str | None:
     index = built_book.html_dir / "index.html"
     if built_book.returncode in (0, None) and index.is_file():
@@ -178,18 +171,8 @@ def site(built_book: Any):
     if not html_dir.is_dir():
         yield Site(html_dir, None, problem or f"{html_dir} does not exist")
         return
-    handler = functools.partial(_QuietHandler, directory=str(html_dir))
-    server = ThreadingHTTPServer(("127.0.0.1", 0), handler)
-    server.daemon_threads = True
-    thread = threading.Thread(target=server.serve_forever, name="book-http", daemon=True)
-    thread.start()
-    try:
-        host, port = server.server_address[:2]
-        yield Site(html_dir, f"http://{host}:{port}/", problem)
-    finally:
-        server.shutdown()
-        server.server_close()
-        thread.join(timeout=10)
+    with serve_directory(html_dir) as base_url:
+        yield Site(html_dir, base_url, problem)
 
 
 # ----------------------------------------------------------------------- the check

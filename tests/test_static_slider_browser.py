@@ -18,30 +18,20 @@ set, where that is a failure.
 
 from __future__ import annotations
 
-import functools
 import os
-import shutil
-import threading
-from http.server import SimpleHTTPRequestHandler, ThreadingHTTPServer
 from pathlib import Path
 from typing import Any
 
 import pytest
 
+from conftest import CHROMIUM_ARGS, CHROMIUM_PATH, serve_directory  # noqa: F401
+
 pytestmark = pytest.mark.browser
 
 PAGE = "notebooks/05_root_locus_design.html"
 PLAIN_PAGE = "book/intro.html"  # a page without figures: what every page loads anyway
-CHROMIUM_PATH = "/usr/bin/chromium"
-CHROMIUM_ARGS = ["--headless", "--no-sandbox", "--disable-gpu", "--disable-background-networking",
-                 "--disable-component-update", "--disable-sync", "--no-first-run", "--disable-quic"]
 PAGE_BUDGET_BYTES = 3_000_000
 TIMEOUT_MS = 20_000
-
-
-class _QuietHandler(SimpleHTTPRequestHandler):
-    def log_message(self, format: str, *args: Any) -> None:  # noqa: A002
-        pass
 
 
 @pytest.fixture(scope="module")
@@ -53,18 +43,8 @@ def server(built_book: Any):
     if not (html_dir / PAGE).is_file():
         pytest.fail(f"{PAGE} is not in the build ({html_dir}): is the chapter in _toc.yml?",
                     pytrace=False)
-    handler = functools.partial(_QuietHandler, directory=str(html_dir))
-    srv = ThreadingHTTPServer(("127.0.0.1", 0), handler)
-    srv.daemon_threads = True
-    thread = threading.Thread(target=srv.serve_forever, name="book-http-05", daemon=True)
-    thread.start()
-    try:
-        host, port = srv.server_address[:2]
-        yield f"http://{host}:{port}/"
-    finally:
-        srv.shutdown()
-        srv.server_close()
-        thread.join(timeout=10)
+    with serve_directory(html_dir, name="book-http-05") as base_url:
+        yield base_url
 
 
 def _missing(reason: str) -> None:
