@@ -459,12 +459,20 @@ def pid_pole_cancellation(plant: object, closed_loop_pole: float) -> PID:
 
 
 def design_poles(overshoot_pct: float, settling_time: float) -> tuple[complex, complex]:
-    """The dominant pole pair for a percent overshoot and a 2 % settling time
-    (:func:`coursekit.design.specs.design_pole` and its conjugate)."""
-    from coursekit.design.specs import design_pole
+    """The dominant pole pair for a percent overshoot and a 2 % settling time.
 
-    upper = design_pole(overshoot_pct, settling_time, criterion="2%")
-    return upper, upper.conjugate()
+    ``zeta = -ln(OS) / sqrt(pi^2 + ln(OS)^2)``, ``sigma = 4 / t_s`` (the usual
+    envelope estimate), ``omega_d = sigma sqrt(1 - zeta^2) / zeta``.
+    """
+    os_ = _positive("overshoot_pct", overshoot_pct)
+    if os_ >= 100.0:
+        raise ValueError(f"overshoot_pct must be below 100, got {os_}")
+    ts = _positive("settling_time", settling_time)
+    lnos = math.log(os_ / 100.0)
+    zeta = -lnos / math.sqrt(math.pi**2 + lnos**2)
+    sigma = 4.0 / ts
+    wd = sigma * math.sqrt(1.0 - zeta**2) / zeta
+    return complex(-sigma, wd), complex(-sigma, -wd)
 
 
 # --------------------------------------------------------------------------------------
