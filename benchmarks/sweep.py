@@ -28,8 +28,9 @@ import time
 import control
 import numpy as np
 
-from coursekit.discrete import DiscretePID
-from coursekit.simulate import loop_poles, sweep
+from coursekit.design.pid import PID
+from coursekit.sim.loops import sweep
+from coursekit.sim.poles import loop_poles
 
 N_SETS = 1000
 SAMPLE_TIME = 0.005
@@ -45,7 +46,7 @@ def forced_response_loop(gains: np.ndarray, t: np.ndarray, Gd: control.TransferF
     out = np.empty((gains.shape[0], t.size))
     step = np.ones_like(t)
     for i, g in enumerate(gains):
-        C = DiscretePID(*g, SAMPLE_TIME).as_transfer_function()
+        C = PID(*g, sample_time=SAMPLE_TIME).discrete_transfer_function()
         closed = control.feedback(C * Gd, 1)
         out[i] = np.asarray(control.forced_response(closed, T=t, U=step).outputs).reshape(-1)
     return out

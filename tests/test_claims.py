@@ -1,10 +1,12 @@
-"""Unit tests for :mod:`coursekit.claims` and the registry of parameter claims.
+"""Unit tests for the claims core, the audit tables and the course's registry.
 
 Covers the comparison rule (:class:`Tolerance`, :func:`values_agree`), claim
-validation and evaluation, the :class:`Registry`, the :class:`AuditTable`
-views, the JSON contract of ``ClaimResult.as_dict`` (DESIGN.md, "The claims
-contract"), and the verdicts of the default registry, whose expected numbers
-are recomputed here from the sources' printed values.
+validation and evaluation, source keys (:func:`register_source`), the
+:class:`Registry` (all in :mod:`coursekit.claims`), the :class:`AuditTable`
+views and :func:`audit_table` (:mod:`coursekit.views.audit`), the JSON contract
+of ``ClaimResult.as_dict`` (DESIGN.md, "The claims contract"), and the verdicts
+of the default registry (:mod:`coursekit.claimsets.registry`), whose expected
+numbers are recomputed here from the sources' printed values.
 """
 
 from __future__ import annotations
@@ -16,21 +18,24 @@ import re
 import numpy as np
 import pytest
 
-import coursekit.claims as claims_mod
+import coursekit.claimsets.registry as registry_mod
 from coursekit.claims import (
     CAUSES,
     FIELDS,
     SOURCES,
     VERDICTS,
-    AuditTable,
     Claim,
     ClaimResult,
     Registry,
     Tolerance,
-    default_registry,
+    register_source,
+    registered_sources,
     to_jsonable,
     values_agree,
 )
+from coursekit.claimsets.registry import default_registry
+from coursekit.views.audit import AuditTable, audit_table, errata, source_summaries
+from coursekit.views.tables import format_value
 
 CONTRACT_FIELDS = [
     "id", "source", "where", "quantity", "published", "recomputed",
@@ -233,6 +238,11 @@ class TestClaimValidation:
             make_claim(source="nobody2020")
         assert "cintra2021" in str(excinfo.value)  # lists the allowed keys
 
+    @pytest.mark.parametrize("bad", [None, 2021, "", "Cintra2021", "cintra21", "cintra 2021"])
+    def test_bad_source(self, bad) -> None:
+        with pytest.raises(ValueError, match="source"):
+            make_claim(source=bad)
+
     @pytest.mark.parametrize("name", ["where", "quantity", "note"])
     @pytest.mark.parametrize("bad", ["", "   ", None], ids=["empty", "blank", "None"])
     def test_empty_text_fields(self, name: str, bad) -> None:
@@ -310,6 +320,59 @@ class TestClaimValidation:
         import dataclasses
         with pytest.raises(dataclasses.FrozenInstanceError):
             make_claim().verdict = "differs"  # type: ignore[misc]
+
+
+# --------------------------------------------------------------------------
+# Source keys
+# --------------------------------------------------------------------------
+
+
+class TestSources:
+    def test_book_sources(self) -> None:
+        assert SOURCES == ("cintra2021", "teles2019")
+        assert tuple(registered_sources())[:2] == SOURCES
+        for key in SOURCES:
+            assert make_claim(source=key).source == key
+
+    def test_registered_source_is_accepted(self) -> None:
+        key = register_source("cartpole2099", "A made-up cart-pole report, for the tests")
+        assert key == "cartpole2099"
+        assert registered_sources()["cartpole2099"] == "A made-up cart-pole report, for the tests"
+        c = make_claim(id="cart.eq1.mass", source=key)
+        reg = Registry([make_claim(), c])
+        assert reg.select(source=key) == [c]
+        assert [r.claim.id for r in audit_table(source=key, registry=reg).results] == ["cart.eq1.mass"]
+        # registering it again with the same citation is harmless; the book's sources stay two
+        assert register_source(key, "A made-up cart-pole report, for the tests") == key
+        assert SOURCES == ("cintra2021", "teles2019")
+
+    def test_unregistered_source_is_refused(self) -> None:
+        with pytest.raises(ValueError, match="source") as excinfo:
+            make_claim(source="neverregistered2099")
+        assert "register_source" in str(excinfo.value)
+        with pytest.raises(ValueError, match="source"):
+            small_registry().select(source="neverregistered2099")
+
+    @pytest.mark.parametrize("bad", ["", "Smith2024", "smith", "smith24", "smith2024ab", "2024",
+                                     "smith_2024", None, 2024])
+    def test_bad_key(self, bad) -> None:
+        with pytest.raises(ValueError, match="source key"):
+            register_source(bad, "a citation")
+
+    @pytest.mark.parametrize("bad", ["", "   ", None])
+    def test_citation_required(self, bad) -> None:
+        with pytest.raises(ValueError, match="citation"):
+            register_source("smith2098", bad)
+        assert "smith2098" not in registered_sources()
+
+    def test_conflicting_citation(self) -> None:
+        with pytest.raises(ValueError, match="cintra2021.*already registered"):
+            register_source("cintra2021", "someone else's thesis")
+        assert registered_sources()["cintra2021"].startswith("Cintra (2021)")
+
+    def test_registered_sources_is_a_copy(self) -> None:
+        registered_sources()["fake2000"] = "not really"
+        assert "fake2000" not in registered_sources()
 
 
 # --------------------------------------------------------------------------
@@ -474,9 +537,29 @@ class TestRegistry:
 
     def test_table_filters_verdicts(self) -> None:
         reg = Registry([make_claim(id="a.ok"), make_claim(id="a.bad", recompute=lambda: 5.0)])
-        t = reg.table(verdicts=["differs"])
+        t = audit_table(verdicts=["differs"], registry=reg)
         assert [r.claim.id for r in t.results] == ["a.bad"]
         assert [r.claim.id for r in reg.evaluate(prefix="a")] == ["a.ok", "a.bad"]
+        assert [r.claim.id for r in audit_table(verdicts=[], registry=reg).results] == []
+
+    @pytest.mark.parametrize("bad", [["agrees"], ["differs", "Reproduced"], "differs"])
+    def test_table_rejects_unknown_verdicts(self, bad) -> None:
+        reg = Registry([make_claim(id="a.ok")])
+        with pytest.raises(ValueError, match="verdicts"):
+            audit_table(verdicts=bad, registry=reg)
+
+    def test_table_selects_like_the_registry(self) -> None:
+        reg = small_registry()
+        for select in ({}, {"source": "teles2019"}, {"prefix": "twip.table3"},
+                       {"source": "cintra2021", "prefix": ("twip.eq62", "prop")}):
+            t = audit_table(registry=reg, **select)
+            assert [r.claim.id for r in t.results] == [c.id for c in reg.select(**select)]
+        with pytest.raises(ValueError, match="source"):
+            audit_table(source="nobody", registry=reg)
+
+    def test_registry_has_no_view(self) -> None:
+        # rendering lives in coursekit.views.audit, not in the claims core
+        assert not hasattr(Registry, "table")
 
 
 # --------------------------------------------------------------------------
@@ -492,10 +575,35 @@ def mixed_table() -> AuditTable:
         make_claim(id="t.nc", verdict="not-checkable", recompute=None),
         make_claim(id="t.drift", published=2.0, recompute=lambda: 2.5),  # asserted reproduced
     ])
-    return reg.table()
+    return audit_table(registry=reg)
 
 
 class TestAuditTable:
+    def test_to_text_exactly(self) -> None:
+        reg = Registry([
+            make_claim(id="t.a", where="Eq. (1)", quantity="mass", published=0.0039,
+                       recompute=lambda: 0.00391176, unit="kg", tolerance=Tolerance(abs=5e-5)),
+            make_claim(id="t.long.name", source="teles2019", where="Table 2", quantity="poles",
+                       published=[-1 + 2j, -1 - 2j], recompute=lambda: [-1 + 2.5j, -1 - 2.5j],
+                       unit="1/s", tolerance=Tolerance(abs=0.01), verdict="differs", cause="typo",
+                       note="see the text"),
+        ])
+        # column widths by hand: the longest cell or header of each column
+        widths = (11, 18, 8, 18, 22, 4, 10, 5)
+
+        def line(*cells: str) -> str:
+            return "  ".join(c.ljust(w) for c, w in zip(cells, widths)).rstrip()
+
+        assert audit_table(registry=reg).to_text().splitlines() == [
+            line("id", "where", "quantity", "published", "recomputed", "unit", "verdict", "cause"),
+            line(*("-" * w for w in widths)),
+            line("t.a", "cintra2021 Eq. (1)", "mass", "0.0039", "0.003912", "kg", "reproduced", ""),
+            line("t.long.name", "teles2019 Table 2", "poles", "[-1 + 2j, -1 - 2j]",
+                 "[-1 + 2.5j, -1 - 2.5j]", "1/s", "differs", "typo"),
+            "",
+            "2 claims: 1 reproduced, 1 differs, 0 not-checkable; all verdicts agree with the text",
+        ]
+
     def test_to_text_contains_every_id_and_summary(self) -> None:
         t = mixed_table()
         text = t.to_text()
@@ -529,7 +637,7 @@ class TestAuditTable:
         assert "(asserted reproduced)" in drift_line
 
     def test_error_rows_are_counted(self) -> None:
-        t = Registry([make_claim(id="e.x", recompute=lambda: 1 / 0)]).table()
+        t = audit_table(registry=Registry([make_claim(id="e.x", recompute=lambda: 1 / 0)]))
         assert t.counts()["error"] == 1
         assert "1 error" in t.summary()
         row = t.rows()[0]
@@ -539,13 +647,13 @@ class TestAuditTable:
     def test_long_ids_are_not_truncated(self) -> None:
         long_id = "ctrl.chapter5.lead_lag.closed_loop_overshoot_percent"
         assert len(long_id) > 40
-        text = Registry([make_claim(id=long_id)]).table().to_text()
+        text = audit_table(registry=Registry([make_claim(id=long_id)])).to_text()
         assert long_id in text
 
     def test_repr_html_escapes(self) -> None:
         reg = Registry([make_claim(id="h.x", note="<script>alert('x')</script> & <b>",
                                    quantity="a < b")])
-        html_ = reg.table()._repr_html_()
+        html_ = audit_table(registry=reg)._repr_html_()
         assert "<script>" not in html_
         assert "&lt;script&gt;" in html_
         assert "&amp; &lt;b&gt;" in html_
@@ -558,6 +666,31 @@ class TestAuditTable:
         assert 'class="verdict-differs verdict-disagrees"' in html_
         assert html_.count("<tr") == 5  # header + 4 rows
         assert "DISAGREE" in html_
+
+
+class TestFormatValue:
+    @pytest.mark.parametrize(
+        "value, digits, text",
+        [
+            (None, 4, "—"),
+            (True, 4, "True"),
+            ("Eq. (62)", 4, "Eq. (62)"),
+            (0.0, 4, "0"),
+            (-0.0, 4, "0"),
+            (0.00391176, 4, "0.003912"),
+            (0.00391176, 6, "0.00391176"),
+            (123456.7, 4, "1.235e+05"),
+            (3, 4, "3"),
+            (np.float64(9.80665), 4, "9.807"),
+            (1 - 2.5j, 4, "1 - 2.5j"),
+            (complex(-0.316, 3.1), 3, "-0.316 + 3.1j"),
+            (np.array([1.0, 0.5]), 4, "[1, 0.5]"),
+            ((1.0, "x", [2.0]), 4, "[1, x, [2]]"),
+            ({"a": 1}, 4, "{'a': 1}"),
+        ],
+    )
+    def test_text(self, value, digits: int, text: str) -> None:
+        assert format_value(value, digits=digits) == text
 
 
 # --------------------------------------------------------------------------
@@ -667,7 +800,7 @@ class TestDefaultRegistry:
     def test_is_cached_registry(self, registry) -> None:
         assert isinstance(registry, Registry)
         assert default_registry() is registry
-        assert claims_mod.default_registry() is registry
+        assert registry_mod.default_registry() is registry
 
     def test_ids_unique(self, registry) -> None:
         ids = [c.id for c in registry]
@@ -678,7 +811,7 @@ class TestDefaultRegistry:
         bad = {cid: (r.claim.verdict, r.computed_verdict, r.error)
                for cid, r in results.items() if not r.agrees}
         assert bad == {}
-        assert registry.table().all_agree
+        assert audit_table().all_agree
 
     def test_every_verdict_is_a_contract_verdict(self, results) -> None:
         assert {r.computed_verdict for r in results.values()} <= set(VERDICTS)
@@ -763,8 +896,23 @@ class TestDefaultRegistry:
             assert list(d) == CONTRACT_FIELDS
             strict_json(d)
 
+    def test_errata_are_the_differing_claims(self, registry, results) -> None:
+        table = errata()
+        expected = [cid for cid, r in results.items() if r.computed_verdict == "differs"]
+        assert [r.claim.id for r in table.results] == expected
+        assert expected and all(registry.get(cid).cause for cid in expected)
+        assert "twip.eq62.uniform_rectangle" in expected and "twip.table3.g" not in expected
+
+    def test_source_summaries(self, registry) -> None:
+        lines = source_summaries().splitlines()
+        assert [line.split(":")[0] for line in lines] == list(SOURCES)
+        for source, line in zip(SOURCES, lines):
+            n = len(registry.select(source=source))
+            assert line.startswith(f"{source}: {n} claims: ")
+            assert line.endswith("; all verdicts agree with the text")
+
     def test_text_table_of_the_registry(self, registry) -> None:
-        t = registry.table()
+        t = audit_table()
         text = t.to_text()
         for c in registry:
             assert c.id in text

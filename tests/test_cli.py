@@ -18,8 +18,9 @@ import pytest
 
 import coursekit
 import coursekit.__main__ as cli
-import coursekit.claims as claims_mod
-from coursekit.claims import Claim, Registry, Tolerance, default_registry
+from coursekit.claims import SOURCES, Claim, Registry, Tolerance
+from coursekit.claimsets.registry import default_registry
+from coursekit.views.audit import audit_table
 
 CONTRACT_FIELDS = [
     "id", "source", "where", "quantity", "published", "recomputed",
@@ -66,6 +67,17 @@ class TestSubprocess:
         assert last.startswith(f"{n} claims: ")
         assert last.endswith("all verdicts agree with the text")
         assert "DISAGREES" not in proc.stderr
+
+    def test_audit_text_is_the_audit_table(self) -> None:
+        proc = run_cli("audit")
+        assert proc.stdout == audit_table().to_text() + "\n"
+        proc = run_cli("audit", "--source", "teles2019", "--prefix", "prop.eq9")
+        assert proc.stdout == audit_table(source="teles2019", prefix="prop.eq9").to_text() + "\n"
+
+    def test_source_choices_are_the_book_sources(self) -> None:
+        proc = run_cli("audit", "--help")
+        assert proc.returncode == 0
+        assert "{" + ",".join(SOURCES) + "}" in proc.stdout
 
     def test_audit_json(self) -> None:
         proc = run_cli("audit", "--json")
@@ -152,7 +164,7 @@ class TestMain:
         code, out, err = run_main(capsys, "audit")
         assert code == 0, err
         assert "twip.table3.j_p" in out
-        assert default_registry().table().summary() in out
+        assert audit_table().summary() in out
         for cid in registry_ids():
             assert cid in out
 
@@ -206,9 +218,7 @@ class TestMain:
 
 
 def _patch_registry(monkeypatch, registry: Registry) -> None:
-    factory = lambda: registry  # noqa: E731
-    monkeypatch.setattr(claims_mod, "default_registry", factory)
-    monkeypatch.setattr(cli, "default_registry", factory)
+    monkeypatch.setattr(cli, "default_registry", lambda: registry)
 
 
 def _drifting_claim() -> Claim:

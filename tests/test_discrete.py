@@ -1,4 +1,5 @@
-"""Tests of coursekit.discrete: the derivation, the coefficients, DiscretePID."""
+"""The discrete PID: the SymPy derivation (coursekit.design.discretization), the coefficients
+and the discrete form of coursekit.design.pid.PID checked against it and against python-control."""
 
 from __future__ import annotations
 
@@ -9,15 +10,14 @@ import numpy as np
 import pytest
 import sympy as sp
 
-from coursekit.discrete import (
+from coursekit.design.discretization import (
     THESIS_EQ102,
     THESIS_GAINS,
     THESIS_SAMPLE_TIME,
-    DiscretePID,
     check_thesis_equations,
     derive_difference_equation,
-    pid_coefficients,
 )
+from coursekit.design.pid import PID, pid_coefficients
 
 GAINS = (9.7289, 0.9549, 1.7924)  # cintra2021 Eqs. (86)-(88)
 
@@ -111,7 +111,7 @@ def test_thesis_eq102_agrees_to_rounding_of_the_gains(checks):
     assert THESIS_EQ102["c"] * THESIS_SAMPLE_TIME > THESIS_GAINS["kd"]
 
 
-# -- DiscretePID ------------------------------------------------------------
+# -- the discrete PID -----------------------------------------------------------
 def _error_sequence(n: int = 300, seed: int = 3) -> np.ndarray:
     rng = np.random.default_rng(seed)
     return np.cumsum(rng.normal(size=n)) * 0.01 + rng.normal(size=n) * 0.1
@@ -119,10 +119,10 @@ def _error_sequence(n: int = 300, seed: int = 3) -> np.ndarray:
 
 def test_discrete_pid_matches_forced_response_of_its_transfer_function():
     T = 0.005
-    pid = DiscretePID(*GAINS, T)
+    pid = PID(*GAINS, sample_time=T)
     e = _error_sequence()
     u = np.array([pid.update(ek, 0.0) for ek in e])  # r = e, y = 0 -> error e
-    tf = pid.as_transfer_function()
+    tf = pid.discrete_transfer_function()
     assert isinstance(tf, control.TransferFunction)
     assert tf.dt == T
     t = np.arange(e.size) * T
@@ -143,13 +143,13 @@ def test_discrete_pid_matches_the_difference_equation_written_out(derivation):
         e1 = e[k - 1] if k >= 1 else 0.0
         e2 = e[k - 2] if k >= 2 else 0.0
         u_direct[k] = prev_u + a * e[k] + b * e1 + c * e2
-    pid = DiscretePID(kp, ki, kd, T)
+    pid = PID(kp, ki, kd, sample_time=T)
     u = np.array([pid.update_error(ek) for ek in e])
     assert np.allclose(u, u_direct, rtol=1e-12, atol=1e-12)
 
 
 def test_tustin_pi_plus_backward_euler_d_is_the_controller():
-    """PI part sampled with 'tustin', D part with 'backward_diff': their sum is DiscretePID."""
+    """PI part sampled with 'tustin', D part with 'backward_diff': their sum is the discrete PID."""
     T = 0.005
     kp, ki, kd = GAINS
     pi = control.sample_system(control.tf([kp, ki], [1, 0]), T, method="tustin")
@@ -159,7 +159,7 @@ def test_tustin_pi_plus_backward_euler_d_is_the_controller():
     assert np.allclose(np.polyval(integ.num[0][0], 2.0) / np.polyval(integ.den[0][0], 2.0), T * 2 / (2 - 1))
     d_part = kd * control.tf(integ.den[0][0], integ.num[0][0], T)
     total = pi + d_part
-    pid_tf = DiscretePID(kp, ki, kd, T).as_transfer_function()
+    pid_tf = PID(kp, ki, kd, sample_time=T).discrete_transfer_function()
     for zval in (0.3 + 0.4j, 2.0, -0.7, np.exp(0.9j), 1.5 - 2j):
         assert complex(total(zval)) == pytest.approx(complex(pid_tf(zval)), rel=1e-10)
     # and the responses to the same error sequence agree
@@ -177,9 +177,9 @@ MODES = ["clamp-stored-output", "conditional-integration"]
 def test_both_modes_are_the_difference_equation_without_limits(mode):
     T = 0.005
     e = _error_sequence(300, seed=11)
-    ref = DiscretePID(*GAINS, T).as_transfer_function()
+    ref = PID(*GAINS, sample_time=T).discrete_transfer_function()
     u_ref = control.forced_response(ref, T=np.arange(e.size) * T, U=e).outputs
-    pid = DiscretePID(*GAINS, T, anti_windup=mode)
+    pid = PID(*GAINS, sample_time=T, anti_windup=mode)
     u = np.array([pid.update_error(ek) for ek in e])
     assert np.max(np.abs(u - u_ref)) <= 1e-9 * np.max(np.abs(u_ref))
 
@@ -188,7 +188,7 @@ def test_both_modes_are_the_difference_equation_without_limits(mode):
 def test_integral_does_not_wind_up(mode):
     """After a long saturation, the output leaves it on the sample the error changes sign."""
     T, kp, ki, kd = 0.01, 1.0, 20.0, 0.01
-    pid = DiscretePID(kp, ki, kd, T, u_min=-1.0, u_max=1.0, anti_windup=mode)
+    pid = PID(kp, ki, kd, sample_time=T, u_min=-1.0, u_max=1.0, anti_windup=mode)
     errors = 0.5 + 0.001 * np.arange(400)  # positive and growing: saturated throughout
     outputs = [pid.update_error(ek) for ek in errors]
     assert all(u == 1.0 for u in outputs[-300:])  # saturated for the last 3 s
@@ -207,8 +207,8 @@ def test_clamped_velocity_form_forgets_proportional_and_derivative_parts():
     """The documented price of "clamp-stored-output": a step error that saturates the
     output throws it to the opposite limit on the next sample (thesis gains, 5 ms)."""
     T = 0.005
-    vel = DiscretePID(*GAINS, T, u_min=-1.0, u_max=1.0)
-    cond = DiscretePID(*GAINS, T, u_min=-1.0, u_max=1.0, anti_windup="conditional-integration")
+    vel = PID(*GAINS, sample_time=T, u_min=-1.0, u_max=1.0)
+    cond = PID(*GAINS, sample_time=T, u_min=-1.0, u_max=1.0, anti_windup="conditional-integration")
     u_vel = [vel.update(0.5, 0.0) for _ in range(400)]
     u_cond = [cond.update(0.5, 0.0) for _ in range(400)]
     a, b, c = vel.coefficients
@@ -223,18 +223,18 @@ def test_clamped_velocity_form_forgets_proportional_and_derivative_parts():
 
 def test_anti_windup_mode_is_validated():
     with pytest.raises(ValueError, match="anti_windup"):
-        DiscretePID(*GAINS, 0.005, anti_windup="none")  # type: ignore[arg-type]
+        PID(*GAINS, sample_time=0.005, anti_windup="none")  # type: ignore[arg-type]
 
 
 def test_limits_clip_the_output():
-    pid = DiscretePID(1.0, 0.0, 0.0, 0.1, u_min=-0.2, u_max=0.3)
+    pid = PID(1.0, 0.0, 0.0, sample_time=0.1, u_min=-0.2, u_max=0.3)
     assert pid.update(10.0, 0.0) == 0.3
     pid.reset()
     assert pid.update(-10.0, 0.0) == -0.2
 
 
 def test_reset_forgets_the_past():
-    pid = DiscretePID(*GAINS, 0.005)
+    pid = PID(*GAINS, sample_time=0.005)
     first = [pid.update(1.0, 0.2 * k) for k in range(5)]
     pid.reset()
     assert pid.state == (0.0, 0.0, 0.0)
@@ -245,7 +245,7 @@ def test_reset_forgets_the_past():
 @pytest.mark.parametrize("bad", [0.0, -0.005, math.nan, math.inf, -math.inf])
 def test_sample_time_must_be_positive_and_finite(bad):
     with pytest.raises(ValueError, match="sample_time"):
-        DiscretePID(*GAINS, bad)
+        PID(*GAINS, sample_time=bad)
     with pytest.raises(ValueError, match="sample_time"):
         pid_coefficients(*GAINS, bad)
 
@@ -256,23 +256,23 @@ def test_gains_must_be_finite(name, bad):
     gains = dict(kp=1.0, ki=1.0, kd=1.0)
     gains[name] = bad
     with pytest.raises(ValueError, match=name):
-        DiscretePID(sample_time=0.01, **gains)
+        PID(sample_time=0.01, **gains)
     with pytest.raises(ValueError, match=name):
         pid_coefficients(sample_time=0.01, **gains)
 
 
 def test_negative_gains_are_allowed():
-    assert DiscretePID(-1.0, -2.0, -0.1, 0.01).coefficients[2] == pytest.approx(-10.0)
+    assert PID(-1.0, -2.0, -0.1, sample_time=0.01).coefficients[2] == pytest.approx(-10.0)
 
 
 @pytest.mark.parametrize("lo, hi", [(1.0, 1.0), (2.0, -2.0), (math.nan, 1.0), (0.0, math.nan)])
 def test_limits_must_be_ordered(lo, hi):
     with pytest.raises(ValueError, match="u_m"):
-        DiscretePID(*GAINS, 0.005, u_min=lo, u_max=hi)
+        PID(*GAINS, sample_time=0.005, u_min=lo, u_max=hi)
 
 
 def test_assignment_is_validated_too():
-    pid = DiscretePID(*GAINS, 0.005, u_min=-1.0, u_max=1.0)
+    pid = PID(*GAINS, sample_time=0.005, u_min=-1.0, u_max=1.0)
     with pytest.raises(ValueError, match="sample_time"):
         pid.sample_time = 0.0
     with pytest.raises(ValueError, match="kd"):
@@ -284,7 +284,7 @@ def test_assignment_is_validated_too():
 
 
 def test_bad_reference_or_measurement():
-    pid = DiscretePID(*GAINS, 0.005)
+    pid = PID(*GAINS, sample_time=0.005)
     with pytest.raises(ValueError, match="measurement"):
         pid.update(1.0, math.nan)
     with pytest.raises(ValueError, match="reference"):

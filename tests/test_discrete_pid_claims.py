@@ -2,11 +2,12 @@
 
 Every claim's computed verdict must be the asserted one; the printed equations
 are checked here a second way, by a SymPy derivation written independently of
-coursekit.discrete; and the numbers the notes state in words are recomputed.
+coursekit.design.discretization; and the numbers the notes state in words are recomputed.
 """
 
 from __future__ import annotations
 
+from coursekit.plants import PROPELLER  # noqa: E402
 import math
 
 import numpy as np
@@ -16,7 +17,8 @@ import sympy as sp
 from coursekit import studies as S
 from coursekit.claims import CAUSES, Registry, default_registry
 from coursekit.claimsets import discrete_pid
-from coursekit.discrete import THESIS_EQ102, pid_coefficients
+from coursekit.design.discretization import THESIS_EQ102
+from coursekit.design.pid import pid_coefficients
 
 PREFIXES = tuple(f"twip.eq{n}" for n in range(90, 103)) + (
     "twip.s54", "twip.fig43", "twip.fig44", "twip.fig45", "twip.fig46", "prop.s36.discrete")
@@ -149,7 +151,7 @@ def test_numbers_in_the_notes(results) -> None:
     app = S.appendix_ix_loop()
     assert app.final_value == pytest.approx(0.0087, abs=5e-5)
     assert app.y[0] == pytest.approx(2.9, abs=0.01)  # "jumps at once to about 2.9"
-    assert S.stability_limit(S.propeller_plant("printed"), S.PROPELLER_PID, t_min=1e-4,
+    assert S.stability_limit(PROPELLER.transfer_function("printed"), S.PROPELLER_PID, t_min=1e-4,
                              t_max=1.0).limit == pytest.approx(0.32, abs=0.005)
     assert results["twip.s54.firmware_coefficients"].recomputed == pytest.approx([14.5, -15.5, 2.0])
     assert S.rule_of_thumb_sample_time(0.5) == pytest.approx(0.0333, abs=5e-5)  # "33 ms"
@@ -163,5 +165,5 @@ def test_propeller_claim_values(results) -> None:
     assert results["prop.s36.discrete.overshoot"].recomputed == pytest.approx(3.464, abs=1e-3)
     assert results["prop.s36.discrete.settling"].recomputed == pytest.approx(3.716, abs=1e-3)
     assert results["prop.s36.discrete.stable"].recomputed < 1.0
-    cont = S.continuous_loop(S.propeller_plant("printed"), S.PROPELLER_PID, t_final=30.0, n_points=30001)
+    cont = S.continuous_loop(PROPELLER.transfer_function("printed"), S.PROPELLER_PID, t_final=30.0, n_points=30001)
     assert cont.metrics.settling_time > 4.0  # "the continuous loop ... take[s] longer than 4 s"

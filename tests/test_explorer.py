@@ -9,7 +9,7 @@ import numpy as np
 import pytest
 
 from coursekit import explorer, metrics
-from coursekit.claims import default_registry
+from coursekit.claimsets.registry import default_registry
 from coursekit.design import rootlocus as rl
 from coursekit.explorer import PLANT_NAMES
 
@@ -273,13 +273,6 @@ def test_requirement_region():
     inside = explorer.in_region(np.array([pd, pd.conjugate(), pd - 1.0, -20.0 + 0j]), zeta, sigma)
     outside = explorer.in_region(np.array([pd + 0.5, pd + 2j, 1.0 + 0j, np.inf + 0j]), zeta, sigma)
     assert inside.all() and not outside.any()
-
-
-def test_step_response_helper_is_exact_for_a_first_order_lag():
-    t = np.linspace(0.0, 3.0, 301)
-    y = explorer.step_response(np.array([2.0]), np.array([1.0, 2.0]), t)
-    assert np.allclose(y, 1.0 - np.exp(-2.0 * t), atol=1e-13)
-    assert np.allclose(explorer.step_response(np.array([3.0]), np.array([1.5]), t), 2.0)
 
 
 # ------------------------------------------------------------------ the live widget (thin layer)

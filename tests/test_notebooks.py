@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import json
+import re
 import os
 import subprocess
 import sys
@@ -72,3 +73,53 @@ def test_nbval_fails_on_stale_outputs(tmp_path: Path) -> None:
     assert proc.returncode == 1, proc.stdout[-3000:]
     # exactly the one cell whose stored output was edited fails
     assert "1 failed" in proc.stdout, proc.stdout[-3000:]
+
+
+# Stored outputs must hold on any machine: nbval compares every text output of a cell
+# that is not tagged to skip it, and the last bit of a binary float differs between
+# machines' numerical libraries. A base64 float array (plotly's "bdata", a typed array)
+# in a compared output is a failing test on someone else's machine.
+_NBVAL_SKIPS = {"nbval-ignore-output", "nbval-skip"}
+_BINARY_FLOATS = (
+    re.compile(r'"bdata"\s*:'),                       # plotly typed arrays
+    re.compile(r'"dtype"\s*:\s*"f[48]"'),            # typed-array descriptors
+    re.compile(r"[A-Za-z0-9+/]{64,}={0,2}"),          # any long base64 run
+)
+
+
+def compared_text_outputs(nb: dict) -> list[tuple[int, str, str]]:
+    """``(cell index, mime type, text)`` of every output nbval compares."""
+    out = []
+    for i, cell in enumerate(nb["cells"]):
+        if cell["cell_type"] != "code":
+            continue
+        if _NBVAL_SKIPS & set(cell.get("metadata", {}).get("tags", [])):
+            continue
+        for o in cell.get("outputs", []):
+            items = dict(o.get("data", {}))
+            if o.get("output_type") == "stream":
+                items["stream"] = o.get("text", "")
+            for mime, value in items.items():
+                if mime.startswith("image/"):
+                    continue  # nbval skips images
+                text = "".join(value) if isinstance(value, list) else json.dumps(value)
+                out.append((i, mime, text))
+    return out
+
+
+@pytest.mark.parametrize("path", NOTEBOOKS, ids=lambda p: p.name)
+def test_no_binary_floats_in_compared_outputs(path: Path) -> None:
+    nb = json.loads(path.read_text())
+    bad = [(i, mime, pat.pattern) for i, mime, text in compared_text_outputs(nb)
+           for pat in _BINARY_FLOATS if pat.search(text)]
+    assert bad == [], (f"{path.name}: outputs that nbval compares carry binary floats "
+                       f"(round them before encoding, or tag the cell nbval-ignore-output and "
+                       f"unit-test its data): {bad}")
+
+
+def test_binary_float_check_can_fail() -> None:
+    nb = {"cells": [{"cell_type": "code", "metadata": {}, "outputs": [
+        {"output_type": "display_data", "data": {"text/html": ['{"x": {"dtype": "f8", "bdata": "AAAA"}}']}}]}]}
+    assert compared_text_outputs(nb) and any(p.search(compared_text_outputs(nb)[0][2]) for p in _BINARY_FLOATS)
+    nb["cells"][0]["metadata"]["tags"] = ["nbval-ignore-output"]
+    assert compared_text_outputs(nb) == []

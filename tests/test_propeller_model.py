@@ -13,7 +13,7 @@ import numpy as np
 import pytest
 import sympy as sp
 
-from coursekit.lti import propeller_plant
+from coursekit.plants import PROPELLER
 from coursekit.models import propeller as pm
 from coursekit.params import PropellerPendulumParams
 
@@ -80,7 +80,7 @@ def test_linear_model_numbers_match_hand_values_and_lti() -> None:
     assert lm.damping_ratio == pytest.approx(ZETA, rel=1e-12)
     assert lm.natural_frequency == pytest.approx(WN, rel=1e-12)
     assert lm.V0 == 0.0
-    G = propeller_plant("identified")
+    G = PROPELLER.transfer_function("identified")
     assert np.allclose(np.sort_complex(control.poles(G)), np.sort_complex(lm.poles))
     assert control.dcgain(G) == pytest.approx(lm.b0 / lm.a0)
     ss_from_model = control.ss(lm.A, lm.B, lm.C, lm.D)

@@ -1,4 +1,4 @@
-"""Tests of coursekit.simulate: exact sampled-data loops, the sweep, Tustin, stability."""
+"""Tests of coursekit.sim: exact sampled-data loops, the sweep, Tustin, stability."""
 
 from __future__ import annotations
 
@@ -9,17 +9,10 @@ import numpy as np
 import pytest
 from scipy.integrate import solve_ivp
 
-from coursekit.discrete import DiscretePID
-from coursekit.simulate import (
-    loop_poles,
-    max_stable_sample_time,
-    sampled_data_loop,
-    sweep,
-    tustin_loop,
-    tustin_pid,
-    zoh_matrices,
-    zoh_plant_polynomials,
-)
+from coursekit.design.pid import PID
+from coursekit.sim.loops import sampled_data_loop, sweep, tustin_loop, tustin_pid
+from coursekit.sim.poles import loop_poles, max_stable_sample_time
+from coursekit.sim.zoh import zoh_matrices, zoh_plant_polynomials
 
 #: cintra2021 Eq. (64) and the PID of Eqs. (86)-(88)
 THESIS_PLANT = control.tf([-0.8401, 0.0], [1.0, 0.0, -91.4209])
@@ -35,7 +28,7 @@ def _ode_loop(plant, gains, T, n_samples, r=1.0, d=0.0):
     """The same loop integrated with solve_ivp: held input, tight tolerances, small max_step."""
     ss = control.ss(plant)
     A, B, C = np.asarray(ss.A), np.asarray(ss.B).reshape(-1), np.asarray(ss.C).reshape(-1)
-    pid = DiscretePID(*gains, T)
+    pid = PID(*gains, sample_time=T)
     x = np.zeros(A.shape[0])
     ys, us = [], []
     for _k in range(n_samples):
@@ -128,10 +121,10 @@ def test_signal_forms_are_equivalent():
 def test_controller_forms_are_equivalent():
     args = (STABLE_PLANT,)
     by_gains = sampled_data_loop(*args, STABLE_GAINS, T_STABLE, 1.0, 1.0, u_limits=(-0.8, 0.8))
-    pid = DiscretePID(*STABLE_GAINS, T_STABLE, u_min=-0.8, u_max=0.8)
+    pid = PID(*STABLE_GAINS, sample_time=T_STABLE, u_min=-0.8, u_max=0.8)
     pid.update(5.0, 0.0)  # dirty state: the loop must copy and reset it
     by_instance = sampled_data_loop(*args, pid, T_STABLE, 1.0, 1.0)
-    by_factory = sampled_data_loop(*args, lambda: DiscretePID(*STABLE_GAINS, T_STABLE, u_min=-0.8, u_max=0.8),
+    by_factory = sampled_data_loop(*args, lambda: PID(*STABLE_GAINS, sample_time=T_STABLE, u_min=-0.8, u_max=0.8),
                                    T_STABLE, 1.0, 1.0)
     assert np.array_equal(by_gains.y, by_instance.y) and np.array_equal(by_gains.y, by_factory.y)
     assert pid.state != (0.0, 0.0, 0.0)  # the caller's controller is untouched
@@ -157,7 +150,7 @@ def test_sweep_equals_forced_response_of_the_discrete_closed_loop():
     res = sweep(THESIS_PLANT, gains, T, 1.0)
     Gd = control.sample_system(THESIS_PLANT, T, "zoh")
     for i, g in enumerate(gains):
-        cl = control.feedback(DiscretePID(*g, T).as_transfer_function() * Gd, 1)
+        cl = control.feedback(PID(*g, sample_time=T).discrete_transfer_function() * Gd, 1)
         y = control.forced_response(cl, T=res.t, U=np.ones_like(res.t)).outputs
         assert np.max(np.abs(res.y[i] - y)) < 1e-9 * max(1.0, np.max(np.abs(y)))
 
@@ -177,7 +170,7 @@ def test_thesis_continuous_loop_is_stable_but_sampled_loop_is_not():
     assert lp.poles[lp.fixed] == pytest.approx([1.0])
     # loop_poles agrees with control.feedback on the same discrete loop
     Gd = control.sample_system(THESIS_PLANT, 0.005, "zoh")
-    ref = control.feedback(DiscretePID(*THESIS_GAINS, 0.005).as_transfer_function() * Gd, 1).poles()
+    ref = control.feedback(PID(*THESIS_GAINS, sample_time=0.005).discrete_transfer_function() * Gd, 1).poles()
     assert np.sort_complex(ref) == pytest.approx(np.sort_complex(lp.poles), abs=1e-6)
 
 
@@ -293,4 +286,4 @@ def test_bad_plants_and_gain_arrays():
     with pytest.raises(ValueError, match="gains"):
         sweep(STABLE_PLANT, np.ones((0, 3)), 0.05, 1.0)
     with pytest.raises(ValueError, match="controller"):
-        sampled_data_loop(STABLE_PLANT, DiscretePID(*STABLE_GAINS, 0.01), 0.05, 1.0)  # other T
+        sampled_data_loop(STABLE_PLANT, PID(*STABLE_GAINS, sample_time=0.01), 0.05, 1.0)  # other T

@@ -20,10 +20,10 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
 from coursekit import studies as S  # noqa: E402
-from coursekit.discrete import DiscretePID, pid_coefficients  # noqa: E402
-from coursekit.lti import propeller_plant, twip_plant  # noqa: E402
+from coursekit.design.pid import PID, pid_coefficients  # noqa: E402
+from coursekit.plants import PROPELLER, ROBOT  # noqa: E402
 from coursekit.metrics import settling_time, settling_time_peak_error, step_metrics  # noqa: E402
-from coursekit.simulate import loop_poles_radius_over_sample_times, max_stable_sample_time  # noqa: E402
+from coursekit.sim.poles import loop_poles_radius_over_sample_times, max_stable_sample_time  # noqa: E402
 
 VERSIONS = ("published", "sign-corrected", "hardware-input", "corrected")
 
@@ -42,7 +42,7 @@ def _b_a(G: control.TransferFunction) -> tuple[float, float]:
 
 def _control_poles(G: control.TransferFunction, gains, T: float) -> np.ndarray:
     """Closed-loop poles from python-control alone: ZOH plant, PID as a z transfer function."""
-    C = DiscretePID(*gains, T).as_transfer_function()
+    C = PID(*gains, sample_time=T).discrete_transfer_function()
     Gd = control.sample_system(G, T, "zoh")
     return np.asarray(control.poles(control.feedback(C * Gd, 1)), dtype=complex)
 
@@ -89,10 +89,10 @@ def test_error_sign_negates_the_gains(plants) -> None:
 
 
 def test_stable_loop_metrics_against_control_simulation() -> None:
-    G = propeller_plant("printed")
+    G = PROPELLER.transfer_function("printed")
     T = 0.02
     st = S.discrete_pid_study(G, S.PROPELLER_PID, T, 30.0)
-    C = DiscretePID(*S.PROPELLER_PID, T).as_transfer_function()
+    C = PID(*S.PROPELLER_PID, sample_time=T).discrete_transfer_function()
     closed = control.feedback(C * control.sample_system(G, T, "zoh"), 1)
     t = np.arange(st.response.t.size) * T
     y = np.asarray(control.forced_response(closed, T=t, U=np.ones_like(t)).outputs).reshape(-1)
@@ -151,7 +151,7 @@ def test_fast_radius_scan_matches_simulate(plants) -> None:
             fast = S.radius_over_sample_times(plants[v], S.THESIS_PID, Ts, error_sign=sign)
             slow = loop_poles_radius_over_sample_times(plants[v], [sign * g for g in S.THESIS_PID], Ts)
             np.testing.assert_allclose(fast, slow, rtol=1e-7)
-    G = propeller_plant("printed")
+    G = PROPELLER.transfer_function("printed")
     Tp = np.geomspace(1e-4, 1.0, 25)
     np.testing.assert_allclose(S.radius_over_sample_times(G, S.PROPELLER_PID, Tp),
                                loop_poles_radius_over_sample_times(G, S.PROPELLER_PID, Tp), rtol=1e-7)
@@ -170,7 +170,7 @@ def test_small_sample_time_limit(plants) -> None:
         assert r == pytest.approx(expected, abs=2e-3)
     assert S.small_sample_time_limit(plants["published"], S.THESIS_PID).fast_pole == pytest.approx(
         0.8401 * 1.7924, abs=2e-4)
-    prop = S.small_sample_time_limit(propeller_plant("printed"), S.PROPELLER_PID)
+    prop = S.small_sample_time_limit(PROPELLER.transfer_function("printed"), S.PROPELLER_PID)
     assert prop.fast_pole == 0.0 and prop.stable_as_t_to_0  # relative degree 2
 
 
@@ -194,7 +194,7 @@ def test_study_radii_at_the_study_times(plants) -> None:
 
 
 def test_propeller_stability_limit_matches_simulate() -> None:
-    G = propeller_plant("printed")
+    G = PROPELLER.transfer_function("printed")
     lim = S.stability_limit(G, S.PROPELLER_PID, t_min=1e-4, t_max=1.0)
     ref = max_stable_sample_time(G, S.PROPELLER_PID, 1e-4, 1.0, n_grid=400)
     assert lim.limit == pytest.approx(ref.limit, rel=1e-7)
@@ -266,10 +266,10 @@ def test_appendix_ix_loop(plants) -> None:
 
 
 def test_appendix_ix_matches_simulate_tustin_loop() -> None:
-    from coursekit.simulate import tustin_loop
+    from coursekit.sim.loops import tustin_loop
 
     app = S.appendix_ix_loop(t_final=0.5)
-    ref = tustin_loop(twip_plant("published"), S.THESIS_PID, 0.005, 0.5)
+    ref = tustin_loop(ROBOT.transfer_function("published"), S.THESIS_PID, 0.005, 0.5)
     np.testing.assert_allclose(app.y, ref.y, atol=1e-9)
 
 
@@ -283,7 +283,7 @@ def test_thesis_design_unrounded_matches_printed_chain() -> None:
     assert d.pd_zero == pytest.approx(5.3277, abs=5e-5)        # Eq. (74)
     assert d.gain == pytest.approx(1.7924, abs=5e-5)           # Eq. (82)
     assert d.gains == pytest.approx(S.THESIS_PID, abs=5e-4)    # Eqs. (86)-(88)
-    G = twip_plant("published")
+    G = ROBOT.transfer_function("published")
     pd_part = complex((d.design_pole + d.pd_zero) * G(d.design_pole))
     assert abs(pd_part.imag) < 1e-9 * abs(pd_part)  # the angle condition holds exactly for the PD zero
     loop = complex((d.kd * d.design_pole**2 + d.kp * d.design_pole + d.ki) / d.design_pole
@@ -295,7 +295,7 @@ def test_thesis_design_unrounded_matches_printed_chain() -> None:
 # ---------------------------------------------------------------- the propeller
 def test_propeller_rate_choice() -> None:
     ch = S.propeller_rate_choice()
-    G = propeller_plant("printed")
+    G = PROPELLER.transfer_function("printed")
     kp, ki, kd = S.PROPELLER_PID
     closed = control.feedback(control.tf([kd, kp, ki], [1, 0]) * G, 1)
     t = np.linspace(0, 30, 30001)
@@ -325,7 +325,7 @@ def test_propeller_study_and_settling_curve() -> None:
     settle = [lp.metrics.settling_time for lp in st.loops]
     assert settle[0] > 4.0 and settle[1] > 4.0 and settle[2] <= 4.0  # the note of prop.s36.discrete.settling
     assert all(lp.metrics.overshoot_pct < 40 for lp in st.loops)
-    T, ts, os_ = S.settling_time_curve(propeller_plant("printed"), S.PROPELLER_PID, [0.02, 0.2667], 30.0)
+    T, ts, os_ = S.settling_time_curve(PROPELLER.transfer_function("printed"), S.PROPELLER_PID, [0.02, 0.2667], 30.0)
     assert ts[0] == pytest.approx(settle[2])
     assert os_[1] == pytest.approx(36.05, abs=0.05) and ts[1] > 4.0
 
@@ -370,8 +370,8 @@ def test_figures_draw() -> None:
     figs = [S.figure_radius({"published": pub}, title="x"), S.figure_growth({"published": pub}),
             S.figure_discrete_vs_continuous(cont, pub.loops[0], tustin=S.appendix_ix_loop())]
     pst = S.propeller_study((0.02,))
-    curve = S.settling_time_curve(propeller_plant("printed"), S.PROPELLER_PID, [0.01, 0.02], 10.0)
-    pc = S.continuous_loop(propeller_plant("printed"), S.PROPELLER_PID, t_final=10.0)
+    curve = S.settling_time_curve(PROPELLER.transfer_function("printed"), S.PROPELLER_PID, [0.01, 0.02], 10.0)
+    pc = S.continuous_loop(PROPELLER.transfer_function("printed"), S.PROPELLER_PID, t_final=10.0)
     figs.append(S.figure_propeller(pst, curve, pc, 0.02))
     for f in figs:
         assert f.axes
@@ -420,12 +420,12 @@ def test_bad_inputs_raise_naming_the_parameter(call, name: str) -> None:
 
 # ---------------------------------------------------------------- chapter endings
 def test_twip_discrete_summary_matches_loop_poles():
-    from coursekit.simulate import loop_poles
+    from coursekit.sim.poles import loop_poles
 
     table = S.twip_discrete_summary(0.005)
     assert [r[0] for r in table.rows] == list(S.TWIP_VERSIONS)
     for version, radius, stable in table.rows:
-        lp = loop_poles(twip_plant(version), S.THESIS_PID, 0.005)
+        lp = loop_poles(ROBOT.transfer_function(version), S.THESIS_PID, 0.005)
         assert float(radius) == pytest.approx(float(lp.radius[0]), abs=6e-4)
         assert stable == ("yes" if lp.radius[0] < 1 else "no")
     assert all(row[2] == "no" for row in table.rows)  # chapter 6: no version is stable at 5 ms
@@ -434,7 +434,7 @@ def test_twip_discrete_summary_matches_loop_poles():
 def test_propeller_discrete_designs_rows_agree_with_direct_study():
     table = S.propeller_discrete_designs(0.02)
     report = table.rows[0]
-    st = S.discrete_pid_study(propeller_plant("printed"), S.PROPELLER_PID, 0.02, 30.0)
+    st = S.discrete_pid_study(PROPELLER.transfer_function("printed"), S.PROPELLER_PID, 0.02, 30.0)
     assert report[2] == ("yes" if st.stable else "no")
     assert float(report[3]) == pytest.approx(st.metrics.overshoot_pct, abs=0.006)
     assert float(report[4]) == pytest.approx(st.metrics.settling_time, abs=0.006)

@@ -213,10 +213,10 @@ def test_no_proportional_gain_stabilizes_function():
 
 @pytest.mark.parametrize("which", ["mine", "package"])
 def test_no_proportional_gain_stabilizes_sweep(which):
-    from coursekit.lti import twip_plant
+    from coursekit.plants import ROBOT
 
     b, c = PUBLISHED_PLANT
-    G = control.tf([b, 0.0], [1.0, 0.0, c]) if which == "mine" else twip_plant("published")
+    G = control.tf([b, 0.0], [1.0, 0.0, c]) if which == "mine" else ROBOT.transfer_function("published")
     for K in np.linspace(-1e4, 1e4, 50):
         poles = control.poles(control.feedback(K * G, 1))
         assert max(p.real for p in poles) > 0, K

@@ -94,11 +94,11 @@ def test_linearization_by_taylor(ref):
 
 def test_linear_coefficients_match_plant():
     """Cross-check with the transfer functions: G = b s / (s^2 - a)."""
-    from coursekit import lti
+    from coursekit.plants import ROBOT
 
     for ref, version in (("ground", "sign-corrected"), ("chassis", "hardware-input")):
         a, b = tn.linear_tilt_coefficients(TwoWheeledPendulumParams(), "corrected", ref)
-        G = lti.twip_plant(version)
+        G = ROBOT.transfer_function(version)
         for z in (0.5j, 2.0 + 1.0j, 20.0):
             assert complex(G(z)) == pytest.approx(b * z / (z**2 - a), rel=1e-9)
 

@@ -12,7 +12,9 @@ import sys
 from collections.abc import Sequence
 
 from coursekit import __version__
-from coursekit.claims import SOURCES, default_registry
+from coursekit.claims import SOURCES
+from coursekit.claimsets.registry import default_registry
+from coursekit.views.audit import audit_table
 
 
 def _parser() -> argparse.ArgumentParser:
@@ -35,7 +37,7 @@ def main(argv: Sequence[str] | None = None) -> int:
 
 def _audit(args: argparse.Namespace) -> int:
     try:
-        table = default_registry().table(source=args.source, prefix=args.prefix)
+        table = audit_table(source=args.source, prefix=args.prefix, registry=default_registry())
     except ValueError as exc:
         print(f"python -m coursekit audit: {exc}", file=sys.stderr)
         return 2

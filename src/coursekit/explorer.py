@@ -63,7 +63,6 @@ step response.
 
 from __future__ import annotations
 
-import itertools
 import math
 from dataclasses import dataclass, field
 from functools import lru_cache
@@ -71,25 +70,26 @@ from typing import Any
 
 import control
 import numpy as np
-import scipy.linalg
 
 from coursekit import metrics
 from coursekit.design import rootlocus, specs
-from coursekit.lti import propeller_plant, twip_plant
+from coursekit.numerics import cancel_common_roots as _cancel_common_roots
+from coursekit.numerics import closed_loop_characteristic, locus_roots, step_response
+from coursekit.numerics import match_consecutive_rows as _match
+from coursekit.numerics import siso_polynomials as _plant_coefficients
+from coursekit.numerics import sort_branches as _sort_branches
+from coursekit.plants import PROPELLER, ROBOT
 
 __all__ = [
     "PLANT_NAMES",
     "ExplorerDefaults",
     "ExplorerState",
     "SliderRange",
-    "closed_loop_characteristic",
     "default_ranges",
     "locus_gain_grid",
     "loop_polynomials",
-    "locus_roots",
     "plant_choices",
     "requirement_region",
-    "step_response",
     "update",
 ]
 
@@ -100,8 +100,6 @@ PLANT_NAMES = (
     "teles2019 G(s) as printed",
 )
 
-#: Relative distance under which a zero and a pole are taken to cancel exactly.
-CANCEL_TOL = 1e-7
 #: Number of gains on the locus grid, and the span of the log-spaced grid around the reference gain.
 N_GAINS = 240
 GAIN_DECADES = (-3.0, 3.0)
@@ -115,8 +113,8 @@ N_SAMPLES = 401
 def plant_choices() -> dict[str, control.TransferFunction]:
     """The plants the explorers offer, by display name (see :data:`PLANT_NAMES`).
 
-    ``twip_plant("published")`` (cintra2021 Eq. (64)), ``twip_plant("corrected")`` and
-    ``propeller_plant("printed")`` (teles2019). Built once (the robot's plants come
+    ``ROBOT.transfer_function("published")`` (cintra2021 Eq. (64)), ``ROBOT.transfer_function("corrected")`` and
+    ``PROPELLER.transfer_function("printed")`` (teles2019). Built once (the robot's plants come
     from SymPy, which takes a while) and returned as a new dict each call.
     """
     return dict(_plants())
@@ -125,9 +123,9 @@ def plant_choices() -> dict[str, control.TransferFunction]:
 @lru_cache(maxsize=1)
 def _plants() -> tuple[tuple[str, control.TransferFunction], ...]:
     return (
-        (PLANT_NAMES[0], twip_plant("published")),
-        (PLANT_NAMES[1], twip_plant("corrected")),
-        (PLANT_NAMES[2], propeller_plant("printed")),
+        (PLANT_NAMES[0], ROBOT.transfer_function("published")),
+        (PLANT_NAMES[1], ROBOT.transfer_function("corrected")),
+        (PLANT_NAMES[2], PROPELLER.transfer_function("printed")),
     )
 
 
@@ -287,36 +285,6 @@ from coursekit.metrics import _finite_number  # noqa: E402
 _finite = _finite_number  # one validator for numbers, shared with coursekit.metrics
 
 
-def _plant_coefficients(plant: object) -> tuple[np.ndarray, np.ndarray]:
-    """``(num, den)`` of a SISO plant, highest power first, leading zeros trimmed."""
-    if isinstance(plant, tuple) and len(plant) == 2:
-        num, den = (np.atleast_1d(np.asarray(c, dtype=float)) for c in plant)
-    else:
-        if not isinstance(plant, control.LTI):
-            raise ValueError(f"plant must be a python-control LTI system or a (num, den) pair, "
-                             f"got {type(plant).__name__}")
-        if not plant.issiso():
-            raise ValueError(f"plant must be SISO (one input, one output), got "
-                             f"{plant.ninputs} inputs and {plant.noutputs} outputs")
-        if getattr(plant, "dt", 0) not in (0, None):
-            raise ValueError(f"plant must be continuous-time, got dt={plant.dt}")
-        tf = plant if isinstance(plant, control.TransferFunction) else control.ss2tf(plant)
-        num = np.asarray(tf.num[0][0], dtype=float).ravel()
-        den = np.asarray(tf.den[0][0], dtype=float).ravel()
-    if num.ndim != 1 or den.ndim != 1 or num.size == 0 or den.size == 0:
-        raise ValueError("plant must have one-dimensional numerator and denominator coefficients")
-    if not (np.all(np.isfinite(num)) and np.all(np.isfinite(den))):
-        raise ValueError("plant coefficients must be finite (no NaN or inf)")
-    num, den = np.trim_zeros(num, "f"), np.trim_zeros(den, "f")
-    if den.size == 0:
-        raise ValueError("plant denominator must not be zero")
-    if num.size == 0:
-        raise ValueError("plant numerator must not be zero (the loop would be open)")
-    if num.size > den.size:
-        raise ValueError("plant must be proper (numerator degree at most the denominator's)")
-    return num, den
-
-
 def _high_frequency_sign(num: np.ndarray, den: np.ndarray) -> int:
     """Sign of the ratio of leading coefficients (the sign of the plant's gain)."""
     return 1 if num[0] * den[0] > 0 else -1
@@ -330,211 +298,6 @@ def loop_polynomials(num: np.ndarray, den: np.ndarray, pd_zero: float,
     """``L(s) = (s + z_PD)(s + z_PI) N(s) / (s D(s))``, not simplified: ``(loop_num, loop_den)``."""
     zeros = np.polymul([1.0, pd_zero], [1.0, pi_zero])
     return np.polymul(zeros, num), np.polymul([1.0, 0.0], den)
-
-
-def closed_loop_characteristic(loop_num: np.ndarray, loop_den: np.ndarray,
-                               gains: np.ndarray) -> np.ndarray:
-    """Coefficients of ``loop_den + k loop_num`` for each gain, shape ``(len(gains), order + 1)``."""
-    n = max(loop_num.size, loop_den.size)
-    a = np.zeros(n)
-    b = np.zeros(n)
-    a[n - loop_den.size:] = loop_den
-    b[n - loop_num.size:] = loop_num
-    return a[None, :] + np.asarray(gains, dtype=float)[:, None] * b[None, :]
-
-
-def locus_roots(loop_num: np.ndarray, loop_den: np.ndarray, gains: np.ndarray,
-                sort: bool = True) -> np.ndarray:
-    """Closed-loop poles for many gains at once, shape ``(len(gains), deg loop_den)``.
-
-    Roots of ``loop_den + k loop_num`` for every ``k``: eigenvalues of the batched
-    companion matrices (what :func:`numpy.roots` does, one LAPACK call for all
-    gains). Where the leading coefficient vanishes exactly, that root is at
-    infinity (``inf``, as ``control.root_locus_map``). With ``sort`` the roots are
-    ordered into continuous branches (each gain's roots permuted to be closest, in
-    total, to the previous gain's).
-    """
-    gains = np.atleast_1d(np.asarray(gains, dtype=float))
-    order = loop_den.size - 1
-    coeffs = closed_loop_characteristic(loop_num, loop_den, gains)
-    if coeffs.shape[1] - 1 > order:
-        raise ValueError("the loop must be proper (numerator degree at most the denominator's)")
-    roots = np.full((gains.size, order), np.inf, dtype=complex)
-    if order == 0:
-        return roots
-    lead = coeffs[:, 0]
-    scale = np.max(np.abs(coeffs), axis=1)
-    regular = np.abs(lead) > 0.0
-    if np.any(regular):
-        c = coeffs[regular]
-        comp = np.zeros((c.shape[0], order, order))
-        comp[:, 0, :] = -c[:, 1:] / c[:, :1]
-        if order > 1:
-            idx = np.arange(order - 1)
-            comp[:, idx + 1, idx] = 1.0
-        roots[regular] = np.linalg.eigvals(comp)
-    for i in np.flatnonzero(~regular):
-        if scale[i] == 0.0:
-            continue
-        r = np.roots(coeffs[i])
-        roots[i, : r.size] = r
-    if sort and gains.size > 1:
-        roots = _sort_branches(roots)
-    return roots
-
-
-@lru_cache(maxsize=8)
-def _permutations(n: int) -> np.ndarray:
-    return np.array(list(itertools.permutations(range(n))), dtype=int)
-
-
-@lru_cache(maxsize=8)
-def _composition_table(n: int) -> list[list[int]]:
-    """``table[a][b]``: index of the permutation ``perms[a][perms[b]]``."""
-    perms = _permutations(n)
-    index = {tuple(p): i for i, p in enumerate(perms.tolist())}
-    return [[index[tuple(pa[pb].tolist())] for pb in perms] for pa in perms]
-
-
-def _match(finite_roots: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """For consecutive rows: the permutation index matching row ``k+1`` to row ``k`` best, and its total distance."""
-    order = finite_roots.shape[1]
-    perms = _permutations(order)
-    nxt = finite_roots[1:, :][:, perms]  # (n-1, n_perm, order)
-    with np.errstate(invalid="ignore", over="ignore"):
-        cost = np.abs(nxt - finite_roots[:-1, None, :]).sum(axis=2)
-    cost = np.nan_to_num(cost, nan=np.inf, posinf=np.inf)
-    best = cost.argmin(axis=1)
-    return best, cost[np.arange(best.size), best]
-
-
-def _sort_branches(roots: np.ndarray) -> np.ndarray:
-    """Permute each row so that it continues the previous row's branches."""
-    n_rows, order = roots.shape
-    if order < 2 or n_rows < 2:
-        return roots
-    finite = np.where(np.isfinite(roots), roots, 1e300)
-    if order <= 6:
-        perms = _permutations(order)
-        best, _cost = _match(finite)
-        # Compose the permutations along the rows (index arithmetic only): sorted row k
-        # = unsorted row k [perms[idx[k]]], and perms[idx[k]] = perms[best[k-1]][perms[idx[k-1]]].
-        table = _composition_table(order)
-        idx = np.zeros(n_rows, dtype=int)  # permutation 0 is the identity
-        b = best.tolist()
-        cur = 0
-        for k in range(1, n_rows):
-            cur = table[b[k - 1]][cur]
-            idx[k] = cur
-        return np.take_along_axis(roots, perms[idx], axis=1)
-    out = roots.copy()
-    for k in range(1, n_rows):
-        prev = np.where(np.isfinite(out[k - 1]), out[k - 1], 1e300)
-        available = list(range(order))
-        row = np.empty(order, dtype=complex)
-        for elem in roots[k]:
-            e = elem if np.isfinite(elem) else 1e300
-            j = int(np.argmin(np.abs(e - prev[available])))
-            row[available.pop(j)] = elem
-        out[k] = row
-    return out
-
-
-def _cancel_common_roots(num: np.ndarray, den: np.ndarray,
-                         tol: float = CANCEL_TOL) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """Divide out the roots ``num`` and ``den`` share; ``(num_r, den_r, common_roots)``."""
-    zeros = np.roots(num) if num.size > 1 else np.array([], dtype=complex)
-    poles = list(np.roots(den)) if den.size > 1 else []
-    common: list[complex] = []
-    for z in zeros:
-        if not poles:
-            break
-        dist = [abs(z - p) for p in poles]
-        j = int(np.argmin(dist))
-        if dist[j] <= tol * (1.0 + abs(z)):
-            common.append(complex(poles.pop(j)))
-    if not common:
-        return num, den, np.array([], dtype=complex)
-    common_arr = np.array(common, dtype=complex)
-    # conjugate pairs cancel together, so the factor is real up to rounding
-    factor = np.real_if_close(np.poly(common_arr), tol=1e6).real
-    num_r, _ = np.polydiv(num, factor)
-    den_r, _ = np.polydiv(den, factor)
-    return np.atleast_1d(num_r), np.atleast_1d(den_r), common_arr
-
-
-def _expm(M: np.ndarray) -> np.ndarray:
-    """Matrix exponential of a small matrix: scaling and squaring with a 18-term Taylor series.
-
-    ``scipy.linalg.expm`` calls BLAS, which for 4x4 matrices costs more in thread
-    start-up than in arithmetic (milliseconds on a loaded machine); this stays in
-    numpy's own loops. With the scaled matrix's norm at most 1/2 the truncation
-    error is below ``0.5**19 / 19!``, far under double precision. Falls back to
-    scipy for a matrix with non-finite entries or a huge norm.
-    """
-    norm = float(np.max(np.sum(np.abs(M), axis=0))) if M.size else 0.0
-    if not math.isfinite(norm) or norm > 1e6:
-        return scipy.linalg.expm(M)
-    squarings = max(0, int(math.ceil(math.log2(norm / 0.5)))) if norm > 0.5 else 0
-    X = M / (2.0 ** squarings)
-    n = M.shape[0]
-    E = np.eye(n)
-    term = np.eye(n)
-    for k in range(1, 19):
-        term = np.einsum("ij,jk->ik", term, X) / k
-        E = E + term
-    for _ in range(squarings):
-        E = np.einsum("ij,jk->ik", E, E)
-    return E
-
-
-def step_response(num: np.ndarray, den: np.ndarray, t: np.ndarray) -> np.ndarray:
-    """Unit-step response of ``num/den`` (proper) on the uniform grid ``t`` (from 0), exact.
-
-    Controllable canonical realization, one matrix exponential of the augmented
-    ``[[A, B], [0, 0]] dt`` (zero-order hold of a constant input is exact), and the
-    samples by repeated squaring (``log2(len(t))`` matrix products). Overflow gives
-    ``inf``/``nan`` samples, not an exception.
-    """
-    num = np.trim_zeros(np.asarray(num, dtype=float), "f")
-    den = np.trim_zeros(np.asarray(den, dtype=float), "f")
-    t = np.asarray(t, dtype=float)
-    if den.size == 0:
-        raise ValueError("den must not be zero")
-    if num.size == 0:
-        return np.zeros_like(t)
-    if num.size > den.size:
-        raise ValueError("num/den must be proper")
-    n = den.size - 1
-    num = np.concatenate([np.zeros(den.size - num.size), num]) / den[0]
-    den = den / den[0]
-    d = num[0]
-    if n == 0:
-        return np.full_like(t, d)
-    c = num[1:] - d * den[1:]  # strictly proper part, numerator coefficients
-    # controllable canonical form: x' = A x + B u, y = C x + D u
-    A = np.zeros((n, n))
-    A[0, :] = -den[1:]
-    if n > 1:
-        A[np.arange(1, n), np.arange(n - 1)] = 1.0
-    C = c
-    dt = float(t[1] - t[0]) if t.size > 1 else 0.0
-    M = np.zeros((n + 1, n + 1))
-    M[:n, :n] = A * dt
-    M[0, n] = dt
-    with np.errstate(all="ignore"):
-        E = _expm(M)
-        z = np.zeros((n + 1, 1))
-        z[n, 0] = 1.0
-        Z = z
-        P = E
-        # einsum, not @: tiny products, where a threaded BLAS only adds overhead
-        while Z.shape[1] < t.size:
-            Z = np.concatenate([Z, np.einsum("ij,jk->ik", P, Z)], axis=1)
-            P = np.einsum("ij,jk->ik", P, P)
-        Z = Z[:, : t.size]
-        y = np.einsum("j,jk->k", C, Z[:n, :]) + d
-    return np.asarray(y, dtype=float)
 
 
 def requirement_region(overshoot_pct: float, settling_time: float) -> tuple[float, float]:

@@ -51,26 +51,16 @@ import control
 import numpy as np
 import sympy as sp
 
-from coursekit.discrete import (
-    THESIS_GAINS,
-    THESIS_SAMPLE_TIME,
-    derive_difference_equation,
-    pid_coefficients,
-    validate_gain,
-    validate_sample_time,
-)
-from coursekit.display import Markdown, Table
-from coursekit.lti import TWIP_VERSIONS, propeller_plant, twip_plant
+from coursekit.design.discretization import THESIS_GAINS, THESIS_SAMPLE_TIME, derive_difference_equation
+from coursekit.design.pid import pid_coefficients
+from coursekit.validators import gain as validate_gain
+from coursekit.validators import sample_time as validate_sample_time
+from coursekit.views.tables import Markdown, Table
+from coursekit.plants import PROPELLER, ROBOT
 from coursekit.metrics import settling_time_peak_error, step_metrics
-from coursekit.simulate import (
-    stable_intervals,
-    LoopResult,
-    as_siso_state_space,
-    loop_poles,
-    loop_poles_radius_over_sample_times,
-    sampled_data_loop,
-    tustin_pid,
-)
+from coursekit.sim.loops import LoopResult, sampled_data_loop, tustin_pid
+from coursekit.sim.poles import loop_poles, loop_poles_radius_over_sample_times, stable_intervals
+from coursekit.sim.zoh import as_siso_state_space
 
 __all__ = [
     "FIRMWARE",
@@ -192,15 +182,15 @@ def _sample_times(values: object, name: str = "sample_times") -> tuple[float, ..
 
 
 def _twip_version(version: object) -> str:
-    if not isinstance(version, str) or version not in TWIP_VERSIONS:
-        raise ValueError(f"version must be one of {tuple(TWIP_VERSIONS)}, got {version!r}")
+    if not isinstance(version, str) or version not in ROBOT.versions:
+        raise ValueError(f"version must be one of {tuple(ROBOT.versions)}, got {version!r}")
     return version
 
 
 @lru_cache(maxsize=None)
 def _twip_plant(version: str) -> control.TransferFunction:
     """:func:`coursekit.lti.twip_plant`, cached (it derives the plant with SymPy each call)."""
-    return twip_plant(version)
+    return ROBOT.transfer_function(version)
 
 
 # --------------------------------------------------------------------------
@@ -770,7 +760,7 @@ class FirmwareCase:
     stable: bool
 
 
-def firmware_study(versions: Sequence[str] = tuple(TWIP_VERSIONS), microsteps: Sequence[int] = _MICROSTEPS,
+def firmware_study(versions: Sequence[str] = tuple(ROBOT.versions), microsteps: Sequence[int] = _MICROSTEPS,
                    error_signs: Sequence[int] = _ERROR_SIGNS,
                    firmware: FirmwarePID = FIRMWARE) -> tuple[FirmwareCase, ...]:
     """Whether the firmware's controller stabilizes each plant version, for each scale and error sign."""
@@ -940,7 +930,7 @@ def propeller_rate_choice(samples_per_rise: int = 20, candidates: Sequence[float
     if isinstance(samples_per_rise, bool) or not isinstance(samples_per_rise, int) or samples_per_rise < 1:
         raise ValueError(f"samples_per_rise must be a positive integer, got {samples_per_rise!r}")
     cands = sorted(_sample_times(candidates, "candidates"))
-    cont = continuous_loop(propeller_plant("printed"), gains, t_final=30.0, n_points=30001)
+    cont = continuous_loop(PROPELLER.transfer_function("printed"), gains, t_final=30.0, n_points=30001)
     if not cont.stable:
         raise ValueError("gains: the continuous propeller loop is unstable")
     bw = float(control.bandwidth(cont.closed_loop))
@@ -959,7 +949,7 @@ def propeller_study(sample_times: Sequence[float] = STUDY_SAMPLE_TIMES, *,
                     gains: Sequence[float] = PROPELLER_PID, t_final: float = 30.0,
                     t_max: float = 1.0) -> SampleTimeStudy:
     """teles2019's pole-placement PID as a discrete PID on the printed plant, at ``sample_times``."""
-    return sample_time_study(propeller_plant("printed"), gains, sample_times, t_final=t_final,
+    return sample_time_study(PROPELLER.transfer_function("printed"), gains, sample_times, t_final=t_final,
                              t_min=1e-4, t_max=t_max, label="propeller")
 
 
@@ -1136,7 +1126,7 @@ def twip_discrete_summary(sample_time: float = THESIS_SAMPLE_TIME) -> Table:
     """The thesis's PID at ``sample_time`` on every version of the robot's plant: how the
     chapters on the robot end (the full study is chapter 6)."""
     rows = []
-    for version in TWIP_VERSIONS:
+    for version in ROBOT.versions:
         st = twip_thesis_loop(version, sample_time)
         rows.append([version, f"{st.radius:.3f}", "yes" if st.stable else "no"])
     return Table(["plant version", "largest |z| of the closed loop", "stable"], rows,
@@ -1146,16 +1136,16 @@ def twip_discrete_summary(sample_time: float = THESIS_SAMPLE_TIME) -> Table:
 def propeller_discrete_designs(sample_time: float | None = None, t_final: float = 30.0) -> Table:
     """The report's PID and the course's pole-placement PID, run as discrete PIDs on the
     printed plant at ``sample_time`` (default: :func:`propeller_rate_choice`)."""
-    from coursekit.design import tuning
+    from coursekit.propeller_tuning_study import designs
 
     T = propeller_rate_choice().chosen if sample_time is None else validate_sample_time(sample_time)
-    course = next(d for d in tuning.designs()
+    course = next(d for d in designs()
                   if d.by == "course" and d.method == "PID by pole placement" and "third pole" in d.controller)
     candidates = {"teles2019 PID (Sections 3.6, 4.3)": PROPELLER_PID,
                   "course PID by pole placement": (course.law.kp, course.law.ki, course.law.kd)}
     rows = []
     for name, gains in candidates.items():
-        st = discrete_pid_study(propeller_plant("printed"), gains, T, t_final, label=name)
+        st = discrete_pid_study(PROPELLER.transfer_function("printed"), gains, T, t_final, label=name)
         m = st.metrics
         meets = st.stable and all(PROPELLER_REQUIREMENTS.met_by(m).values())
         rows.append([name, f"{gains[0]:.4g}, {gains[1]:.4g}, {gains[2]:.4g}", "yes" if st.stable else "no",

@@ -1,7 +1,9 @@
 """The claims of each chapter, one module per topic.
 
 Each module exposes ``claims() -> list[Claim]``; :func:`all_claims` collects
-them in book order. Add a module here when a chapter adds claims.
+them in book order (:data:`MODULES`), and
+:func:`coursekit.claimsets.registry.default_registry` holds them as the
+course's one registry. Add a module here when a chapter adds claims.
 """
 
 from __future__ import annotations
@@ -9,6 +11,7 @@ from __future__ import annotations
 from coursekit.claims import Claim
 from coursekit.claimsets import discrete_pid, parameters, propeller, rootlocus_design, twip_model
 
+#: The chapters' claim modules, in book order.
 MODULES = (parameters, twip_model, rootlocus_design, discrete_pid, propeller)
 
 

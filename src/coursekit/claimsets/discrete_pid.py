@@ -4,7 +4,7 @@ and teles2019's PID run as a discrete controller.
 Three groups:
 
 * **Eqs. (90)-(102)**: does each printed step follow from the ones before it
-  (:func:`coursekit.discrete.check_thesis_equations`, exact SymPy), and do the
+  (:func:`coursekit.design.discretization.check_thesis_equations`, exact SymPy), and do the
   printed coefficients of Eq. (102) follow from the printed gains?
   Eq. (102)'s tolerances come from the printed precision: half a unit of the
   coefficient's last printed digit, plus what rounding the gains to four
@@ -25,13 +25,9 @@ from functools import lru_cache
 from typing import Any
 
 from coursekit.claims import Claim, Tolerance
-from coursekit.discrete import (
-    THESIS_EQ102,
-    THESIS_SAMPLE_TIME,
-    EquationCheck,
-    check_thesis_equations,
-    pid_coefficients,
-)
+from coursekit.plants import PROPELLER
+from coursekit.design.discretization import THESIS_EQ102, THESIS_SAMPLE_TIME, EquationCheck, check_thesis_equations
+from coursekit.design.pid import pid_coefficients
 
 SOURCE = "cintra2021"
 
@@ -542,7 +538,7 @@ def _figure_claims() -> list[Claim]:
 def _propeller() -> tuple[Any, Any]:
     S = _studies()
     choice = S.propeller_rate_choice()
-    loop = S.discrete_pid_study(S.propeller_plant("printed"), S.PROPELLER_PID, choice.chosen, 30.0,
+    loop = S.discrete_pid_study(PROPELLER.transfer_function("printed"), S.PROPELLER_PID, choice.chosen, 30.0,
                                 label="propeller")
     return choice, loop
 

@@ -15,7 +15,7 @@ How the numbers are checked:
   9.998), with the report's controller *as printed*, in the loop the text
   describes (unity negative feedback; for state feedback ``u = r - K x``), and
   measured as MATLAB's step-plot characteristics measure them (against the
-  final value, 2 % band; :mod:`coursekit.design.tuning`). A simulated number is
+  final value, 2 % band; :mod:`coursekit.propeller_tuning_study`). A simulated number is
   allowed 5 % (``SIMULATED``): MATLAB and an exact computation agree far better
   than that for the same loop, so a larger gap means a different loop.
 * **Statements** ("the Bode plot gives no information", "the method is not
@@ -35,6 +35,22 @@ import numpy as np
 import sympy as sp
 
 from coursekit.claims import Claim, Tolerance
+from coursekit.design.frequency import margins
+from coursekit.design.loops import second_order_coefficients, unity_feedback
+from coursekit.design.pid import PID
+from coursekit.design.pole_placement import pid_pole_placement
+from coursekit.design.stability import proportional_loop, ultimate_gain
+from coursekit.design.state_feedback import ackermann, companion_form, controllability_matrix, state_feedback_loop
+from coursekit.design.ziegler_nichols import ZN_ULTIMATE_GAIN_TABLE, ziegler_nichols
+from coursekit.propeller_tuning_study import (
+    REPORT_LEAD_LAG,
+    REPORT_PP_PID,
+    REPORT_STATE_GAIN,
+    REPORT_ZN_PI,
+    REQUIREMENT,
+    closed_loop_metrics,
+    designs,
+)
 
 SRC = "teles2019"
 #: allowance for a number the report read off a simulation (see the module doc)
@@ -48,22 +64,15 @@ S310_A1, S310_A0, S310_B = 0.7, 9.998, 1.309
 # cached computations (run only when a claim is evaluated)
 # --------------------------------------------------------------------------------------
 @lru_cache(maxsize=None)
-def _tu():  # type: ignore[no-untyped-def]
-    from coursekit.design import tuning
-
-    return tuning
-
-
-@lru_cache(maxsize=None)
 def _G():  # type: ignore[no-untyped-def]
-    from coursekit.lti import propeller_plant
+    from coursekit.plants import PROPELLER
 
-    return propeller_plant("printed")
+    return PROPELLER.transfer_function("printed")
 
 
 @lru_cache(maxsize=None)
 def _abc() -> tuple[float, float, float]:
-    return _tu().second_order_coefficients(_G())
+    return second_order_coefficients(_G())
 
 
 @lru_cache(maxsize=None)
@@ -94,24 +103,23 @@ def _derived_text(key: str) -> Callable[[], str]:
 
 @lru_cache(maxsize=None)
 def _report_loop_metrics(name: str):  # type: ignore[no-untyped-def]
-    tu = _tu()
     G = _G()
     if name == "open-loop":
         import control
 
         # the open loop's step response, measured against its final value
-        return tu.closed_loop_metrics(control.ss(G))
+        return closed_loop_metrics(control.ss(G))
     if name == "unity":
-        return tu.closed_loop_metrics(tu.unity_feedback(tu.PID(1.0, 0.0, 0.0), G))
+        return closed_loop_metrics(unity_feedback(PID(1.0, 0.0, 0.0), G))
     if name == "zn":
-        return tu.closed_loop_metrics(tu.unity_feedback(tu.REPORT_ZN_PI, G))
+        return closed_loop_metrics(unity_feedback(REPORT_ZN_PI, G))
     if name == "pp":
-        return tu.closed_loop_metrics(tu.unity_feedback(tu.REPORT_PP_PID, G))
+        return closed_loop_metrics(unity_feedback(REPORT_PP_PID, G))
     if name == "ll":
-        return tu.closed_loop_metrics(tu.unity_feedback(tu.REPORT_LEAD_LAG, G))
+        return closed_loop_metrics(unity_feedback(REPORT_LEAD_LAG, G))
     if name == "sf":
-        A, B, C = tu.companion_form(G)
-        return tu.closed_loop_metrics(tu.state_feedback_loop(A, B, C, tu.REPORT_STATE_GAIN, 1.0))
+        A, B, C = companion_form(G)
+        return closed_loop_metrics(state_feedback_loop(A, B, C, REPORT_STATE_GAIN, 1.0))
     raise ValueError(f"name: unknown loop {name!r}")
 
 
@@ -130,27 +138,27 @@ def _settling(name: str) -> Callable[[], float]:
 
 
 def _meets(name: str) -> Callable[[], bool]:
-    return lambda: bool(_report_loop_metrics(name).meets(_tu().REQUIREMENT))
+    return lambda: bool(_report_loop_metrics(name).meets(REQUIREMENT))
 
 
 @lru_cache(maxsize=None)
 def _course_designs() -> dict[str, Any]:
-    """The course's designs of :func:`coursekit.design.tuning.designs`, by method."""
+    """The course's designs of :func:`coursekit.propeller_tuning_study.designs`, by method."""
     out: dict[str, Any] = {}
-    for d in _tu().designs():
+    for d in designs():
         if d.by == "course" and d.closed_loop is not None:
             out.setdefault(d.method, d)
     return out
 
 
 def _course_meets(method: str) -> Callable[[], bool]:
-    return lambda: bool(_course_designs()[method].metrics().meets(_tu().REQUIREMENT))
+    return lambda: bool(_course_designs()[method].metrics().meets(REQUIREMENT))
 
 
 def _pp_correct() -> tuple[float, float, float]:
     """Section 3.6's gains with the report's target and the correct polynomial: (Kd, Kp, Ki)."""
     b0, a1, a0 = _abc()
-    pid = _tu().pid_pole_placement(_G(), [-3.3, *np.roots([1.0, a1, a0])])
+    pid = pid_pole_placement(_G(), [-3.3, *np.roots([1.0, a1, a0])])
     return pid.kd, pid.kp, pid.ki
 
 
@@ -208,7 +216,7 @@ def _pi_formula_matches() -> bool:
 def _closed_loop_order(controller: Any) -> int:
     import control
 
-    return len(control.poles(_tu().unity_feedback(controller, _G())))
+    return len(control.poles(unity_feedback(controller, _G())))
 
 
 def _plant_description() -> str:
@@ -224,7 +232,7 @@ def _plant_description() -> str:
 
 
 def _margins_text() -> str:
-    m = _tu().margins(_G())
+    m = margins(_G())
     if not m.has_gain_crossover and not m.has_phase_crossover:
         return "no gain crossover and no phase crossover"
     return f"gain crossover {m.gain_crossover:.3g} rad/s, phase crossover {m.phase_crossover:.3g} rad/s"
@@ -347,8 +355,8 @@ def _zn_claims() -> list[Claim]:
         _claim("prop.s33.table2", "Table 2", "Ziegler-Nichols ultimate-gain rules: Kp/Kcr (P, PI, PID), "
                "Ti/Pcr (PI, PID), Td/Pcr (PID)", [0.5, 0.45, 0.6, 1 / 1.2, 0.5, 0.125], "", "reproduced",
                "Ogata's table (Modern Control Engineering, Table 8-1 of the 5th ed.), as printed.",
-               recompute=lambda: [_tu().ZN_ULTIMATE_GAIN_TABLE[k][0] for k in ("P", "PI", "PID")]
-               + [_tu().ZN_ULTIMATE_GAIN_TABLE["PI"][1], *_tu().ZN_ULTIMATE_GAIN_TABLE["PID"][1:]],
+               recompute=lambda: [ZN_ULTIMATE_GAIN_TABLE[k][0] for k in ("P", "PI", "PID")]
+               + [ZN_ULTIMATE_GAIN_TABLE["PI"][1], *ZN_ULTIMATE_GAIN_TABLE["PID"][1:]],
                tolerance=Tolerance(abs=1e-12)),
         _claim("prop.s33.kcr", "Section 3.3", "critical (ultimate) gain", 17.0, "V/rad", "differs",
                "On G(s) no finite gain gives sustained oscillation: with u = K e the closed loop is "
@@ -357,20 +365,20 @@ def _zn_claims() -> list[Claim]:
                "oscillates with zeta = 0.056, which decays slowly enough to look sustained on a short plot. "
                "If 17 was measured on the rig, it reveals dynamics (motor, sampling) that G(s) lacks, and "
                "the tuned PI cannot be judged on G(s).",
-               recompute=lambda: (lambda u: math.inf if u is None else u.k_cr)(_tu().ultimate_gain(_G())),
+               recompute=lambda: (lambda u: math.inf if u is None else u.k_cr)(ultimate_gain(_G())),
                tolerance=Tolerance(abs=0.5), cause="method"),
         _claim("prop.s33.pcr", "Section 3.3", "critical period", 9.0, "s", "differs",
                "The proportional loop at K = 17 oscillates with period 2 pi/omega_d = 1.11 s; for any K > 0 "
                "the period is below the open loop's 2.00 s. A 9 s period cannot come from G(s) under "
                "proportional control.",
-               recompute=lambda: _tu().proportional_loop(_G(), 17.0)[1], tolerance=Tolerance(rel=0.05),
+               recompute=lambda: proportional_loop(_G(), 17.0)[1], tolerance=Tolerance(rel=0.05),
                cause="inconsistent-data"),
         _claim("prop.s33.kp", "Section 3.3", "PI proportional gain 0.45 Kcr", 7.65, "V/rad", "reproduced",
                "0.45 x 17 = 7.65.",
-               recompute=lambda: _tu().ziegler_nichols(17.0, 9.0, "PI").kp, tolerance=Tolerance(abs=0.005)),
+               recompute=lambda: ziegler_nichols(17.0, 9.0, "PI").kp, tolerance=Tolerance(abs=0.005)),
         _claim("prop.s33.ti", "Section 3.3", "PI integral time Pcr/1.2", 7.47, "s", "differs",
                "9/1.2 = 7.5 s. The printed 7.47 is 0.83 x 9: 1/1.2 = 0.8333 was rounded to 0.83 first.",
-               recompute=lambda: _tu().ziegler_nichols(17.0, 9.0, "PI").ti, tolerance=Tolerance(abs=0.005),
+               recompute=lambda: ziegler_nichols(17.0, 9.0, "PI").ti, tolerance=Tolerance(abs=0.005),
                cause="arithmetic"),
         _claim("prop.s33.pi_formula", "Section 3.3", "PI controller built from Kp and Ti", "Kp + 1/(Ti s)", "",
                "differs", "Ziegler and Nichols's Ti belongs to the standard form Kp (1 + 1/(Ti s)) = "
@@ -380,13 +388,13 @@ def _zn_claims() -> list[Claim]:
         _claim("prop.s33.pi_kp_printed", "Section 3.3", "proportional coefficient of the printed PI, "
                "7.47 + 0.14/s", 7.47, "V/rad", "differs",
                "The proportional term must be Kp = 7.65; 7.47 is the value of Ti, copied into Kp's place.",
-               recompute=lambda: _tu().ziegler_nichols(17.0, 9.0, "PI").kp, tolerance=Tolerance(abs=0.005),
+               recompute=lambda: ziegler_nichols(17.0, 9.0, "PI").kp, tolerance=Tolerance(abs=0.005),
                cause="typo"),
         _claim("prop.s33.pi_ki_printed", "Section 3.3", "integral coefficient of the printed PI, 7.47 + 0.14/s",
                0.14, "V/(rad s)", "differs",
                "The standard PI's integral gain is Kp/Ti = 7.65/7.5 = 1.02. Even the report's own formula "
                "gives 1/Ti = 1/7.47 = 0.134, which rounds to 0.13, not 0.14.",
-               recompute=lambda: _tu().ziegler_nichols(17.0, 9.0, "PI").pid.ki, tolerance=Tolerance(abs=0.005),
+               recompute=lambda: ziegler_nichols(17.0, 9.0, "PI").pid.ki, tolerance=Tolerance(abs=0.005),
                cause="method"),
         _claim("prop.s33.linear_range", "Section 3.3", "largest angle for which the linear model holds", 60.0,
                "deg", "differs",
@@ -445,7 +453,7 @@ def _pole_placement_claims() -> list[Claim]:
         _claim("prop.s36.order", "Section 3.6", "closed-loop order with a PID (number of poles to place)", 3, "",
                "reproduced", "The plant's two poles and the PID's integrator: one pole must be chosen in "
                "addition to two.",
-               recompute=lambda: _closed_loop_order(_tu().REPORT_PP_PID), tolerance=Tolerance(abs=0)),
+               recompute=lambda: _closed_loop_order(REPORT_PP_PID), tolerance=Tolerance(abs=0)),
         _claim("prop.s36.third_pole_ratio", "Section 3.6", "the added pole -3.3 is 'about 10 times' the existing "
                "ones", 10.0, "", "reproduced",
                "Read as decay rates (real parts): 3.3/0.316 = 10.4. By distance from the origin it is 1.04 "
@@ -490,7 +498,7 @@ def _pole_placement_claims() -> list[Claim]:
                "disturbance.", recompute=_course_meets("Pole cancellation"), cause="method"),
         _claim("prop.s37.lead_lag_order", "Section 3.7", "closed-loop order with the lead-lag", 4, "",
                "reproduced", "Two plant poles and two controller poles.",
-               recompute=lambda: _closed_loop_order(_tu().REPORT_LEAD_LAG), tolerance=Tolerance(abs=0)),
+               recompute=lambda: _closed_loop_order(REPORT_LEAD_LAG), tolerance=Tolerance(abs=0)),
         _claim("prop.s38.unattainable", "Section 3.8", "a lead-lag can meet the requirement", False, "",
                "differs",
                "The lead-lag K (s+z1)(s+z2)/((s+0.6)(s+p2)) placed by pole placement on the requirement's "
@@ -521,21 +529,21 @@ def _pole_placement_claims() -> list[Claim]:
 def _state_feedback_claims() -> list[Claim]:
     """Section 3.10: state-feedback regulator."""
     def mc_printed_plant() -> list[list[float]]:
-        A, B, _ = _tu().companion_form(_G())
-        return _tu().controllability_matrix(A, B).tolist()
+        A, B, _ = companion_form(_G())
+        return controllability_matrix(A, B).tolist()
 
     def a_printed_plant() -> list[list[float]]:
-        A, _, _ = _tu().companion_form(_G())
+        A, _, _ = companion_form(_G())
         return A.tolist()
 
     def k_s310() -> np.ndarray:
         A = np.array([[0.0, 1.0], [-S310_A0, -S310_A1]])
         B = np.array([[0.0], [S310_B]])
-        return _tu().ackermann(A, B, _s310_new_poles())
+        return ackermann(A, B, _s310_new_poles())
 
     def k_printed_plant() -> list[float]:
-        A, B, _ = _tu().companion_form(_G())
-        return _tu().ackermann(A, B, np.roots([1.0, 3.5, 249.9])).tolist()
+        A, B, _ = companion_form(_G())
+        return ackermann(A, B, np.roots([1.0, 3.5, 249.9])).tolist()
 
     return [
         _claim("prop.s310.open_loop_poles", "Section 3.10", "open-loop poles", [complex(-0.35, 3.14),
@@ -622,8 +630,8 @@ def _results_claims() -> list[Claim]:
                "not-checkable", "The controller is not printed (prop.s34.gains)."),
         _claim("prop.s41.meets", "Section 4.1", "the rltool PID meets the requirement", True, "", "reproduced",
                "5.7 % < 40 % and 2.98 s <= 4 s: the report's numbers are consistent with its conclusion.",
-               recompute=lambda: bool(5.7 < _tu().REQUIREMENT.max_overshoot_pct
-                                      and 2.98 <= _tu().REQUIREMENT.max_settling_time)),
+               recompute=lambda: bool(5.7 < REQUIREMENT.max_overshoot_pct
+                                      and 2.98 <= REQUIREMENT.max_settling_time)),
         _claim("prop.s42.open_loop_overshoot", "Section 4.2", "overshoot of the open-loop step response "
                "(Figure 11)", 70.4, "%", "differs",
                "G(s) as printed (zeta = 0.632/(2 x 3.162) = 0.0999) overshoots its final value by 72.9 %. "
@@ -676,7 +684,7 @@ def _results_claims() -> list[Claim]:
                recompute=lambda: "3.9", cause="typo"),
         _claim("prop.s44.design", "Section 4.4", "lead-lag zeros and poles z1, z2, p1, p2", [9.0, 4.0, 0.6, 10.0],
                "", "reproduced", "The same as Section 3.9.",
-               recompute=lambda: [*_tu().REPORT_LEAD_LAG.zeros, *_tu().REPORT_LEAD_LAG.poles],
+               recompute=lambda: [*REPORT_LEAD_LAG.zeros, *REPORT_LEAD_LAG.poles],
                tolerance=Tolerance(abs=0.0)),
         _claim("prop.s44.overshoot", "Section 4.4", "overshoot with the lead-lag (Figure 15)", 1.04, "%",
                "differs", unstable_note("An unstable loop has no overshoot to measure (recomputed: nan)."),

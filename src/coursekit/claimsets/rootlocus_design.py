@@ -6,7 +6,7 @@ teles2019's rltool PID (Sections 3.4 and 4.1) prints no gains; its claims
 :mod:`coursekit.claimsets.propeller`.
 
 **The plant the procedure is checked on.** Every number of Section 5.3 is
-recomputed on the thesis's own plant, ``twip_plant("published")``: Eq. (64) at
+recomputed on the thesis's own plant, ``ROBOT.transfer_function("published")``: Eq. (64) at
 full precision (``-0.840064 s / (s^2 - 91.4248)``), the ``gs`` that the thesis's
 MATLAB script builds from Table 3 (Apêndice II) and feeds to the design
 (Apêndices IV and X). The printed digits come from that full-precision chain:
@@ -48,7 +48,7 @@ from coursekit import metrics
 from coursekit.claims import Claim, Tolerance
 from coursekit.design import rootlocus as rl
 from coursekit.design import specs
-from coursekit.lti import twip_plant
+from coursekit.plants import ROBOT
 
 #: Section 5.3's requirements.
 OVERSHOOT_PCT = 10.0
@@ -90,8 +90,8 @@ def _tol(printed: str, f: Callable[..., Any] | None = None, **inputs: str) -> To
 
 @lru_cache(maxsize=None)
 def _plant(version: str) -> control.TransferFunction:
-    """``twip_plant(version)``, built once (it goes through SymPy)."""
-    return twip_plant(version)
+    """``ROBOT.transfer_function(version)``, built once (it goes through SymPy)."""
+    return ROBOT.transfer_function(version)
 
 
 # ---------------------------------------------------------------- the design, recomputed
@@ -115,7 +115,7 @@ class _Design:
 
 @lru_cache(maxsize=1)
 def design() -> _Design:
-    """Section 5.3 at full precision on ``twip_plant("published")``, with coursekit.design."""
+    """Section 5.3 at full precision on ``ROBOT.transfer_function("published")``, with coursekit.design."""
     G = _plant("published")
     zeta = specs.damping_ratio(OVERSHOOT_PCT)
     wn = specs.natural_frequency(zeta, SETTLING_TIME)
@@ -180,7 +180,7 @@ def _feedthrough(T: control.TransferFunction) -> float:
 
 @lru_cache(maxsize=None)
 def loop_check(version: str, controller: str = "printed") -> LoopCheck:
-    """Unit-step check of the unity negative-feedback loop on ``twip_plant(version)``.
+    """Unit-step check of the unity negative-feedback loop on ``ROBOT.transfer_function(version)``.
 
     ``controller="printed"``: the thesis's Kp, Ki, Kd (Eqs. (86)-(88));
     ``"recomputed"``: the full-precision design. Metrics over 0-4 s (the

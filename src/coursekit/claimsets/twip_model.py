@@ -21,7 +21,7 @@ import numpy as np
 import sympy as sp
 
 from coursekit.claims import Claim, Tolerance
-from coursekit.lti import twip_plant
+from coursekit.plants import ROBOT
 from coursekit.models import inertia, twip
 from coursekit.params import TwoWheeledPendulumParams
 
@@ -263,7 +263,7 @@ def _published_compact_values() -> dict[str, float]:
 
 
 def _gain_and_pole2(version: str) -> list[float]:
-    G = twip_plant(version)
+    G = ROBOT.transfer_function(version)
     return [float(G.num[0][0][0]), float(G.den[0][0][2])]
 
 
@@ -331,7 +331,7 @@ def _numeric_claims() -> list[Claim]:
             quantity="poles of G(s) in the factorised form",
             published=[9.991, -9.151],
             unit="rad/s",
-            recompute=lambda: sorted((float(p.real) for p in control.poles(twip_plant("published"))),
+            recompute=lambda: sorted((float(p.real) for p in control.poles(ROBOT.transfer_function("published"))),
                                      reverse=True),
             tolerance=Tolerance(abs=0.0005),
             verdict="differs",
@@ -347,7 +347,7 @@ def _numeric_claims() -> list[Claim]:
             published=[9.991, -9.151],
             unit="rad/s",
             recompute=lambda: sorted((float(p.real) for p in control.poles(
-                control.feedback(twip_plant("published"), 1))), reverse=True),
+                control.feedback(ROBOT.transfer_function("published"), 1))), reverse=True),
             tolerance=Tolerance(abs=0.0005),
             verdict="reproduced",
             note="These are the printed factors: Eq. (65) factors the closed loop's denominator "
@@ -360,7 +360,7 @@ def _numeric_claims() -> list[Claim]:
             quantity="open-loop poles in the right half-plane (Figs. 20-21: unstable)",
             published=1,
             unit="",
-            recompute=lambda: int(sum(1 for p in control.poles(twip_plant("published")) if p.real > 0)),
+            recompute=lambda: int(sum(1 for p in control.poles(ROBOT.transfer_function("published")) if p.real > 0)),
             tolerance=Tolerance(abs=0),
             verdict="reproduced",
             note="One pole at +9.56 rad/s: the open-loop step response diverges, as Fig. 20 shows. "
@@ -440,7 +440,7 @@ def no_proportional_gain_stabilizes() -> bool:
             if not float(product.subs(v)) < 0:
                 return False
     # numeric cross-check over both signs of K on the published plant
-    G = twip_plant("published")
+    G = ROBOT.transfer_function("published")
     for k in np.concatenate([-np.logspace(-3, 4, 200), np.logspace(-3, 4, 200)]):
         if max(p.real for p in control.poles(control.feedback(k * G, 1))) <= 0:
             return False

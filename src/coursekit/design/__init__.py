@@ -1,7 +1,16 @@
-"""Controller design.
+"""Controller design, one module per method.
 
-:mod:`coursekit.design.specs`      design pole from overshoot and settling time
-:mod:`coursekit.design.rootlocus`  angle and magnitude conditions, zero placement, PD/PI/PID
-:mod:`coursekit.design.tuning`     Ziegler-Nichols, pole placement, lead-lag, state feedback,
-                                   frequency-response margins
+:mod:`coursekit.design.specs`             design pole from overshoot and settling time
+:mod:`coursekit.design.rootlocus`         angle and magnitude conditions, zero placement, PD/PI/PID
+:mod:`coursekit.design.pid`               THE PID: parallel form, continuous and discrete, limits,
+                                          anti-windup, derivative filter, the firmware's quirks
+:mod:`coursekit.design.discretization`    the discrete PID's difference equation derived with SymPy,
+                                          checked against cintra2021 Eqs. (90)-(102)
+:mod:`coursekit.design.loops`             the plant ``b0/(s^2 + a1 s + a0)``, unity feedback, target poles
+:mod:`coursekit.design.stability`         Routh array, ultimate gain, the proportional loop
+:mod:`coursekit.design.ziegler_nichols`   Ziegler-Nichols ultimate-gain tuning
+:mod:`coursekit.design.pole_placement`    PID by pole placement and by pole cancellation, design poles
+:mod:`coursekit.design.frequency`         stability margins, PID by frequency response
+:mod:`coursekit.design.leadlag`           the lead-lag compensator, lead-lag by pole placement
+:mod:`coursekit.design.state_feedback`    controllability, Ackermann, reference gain, integral action
 """

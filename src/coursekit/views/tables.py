@@ -9,11 +9,36 @@ from __future__ import annotations
 
 import html
 from collections.abc import Sequence
+from numbers import Complex, Real
+from typing import Any
 
-from coursekit.claims import format_value
 from coursekit.params import PropellerPendulumParams, TwoWheeledPendulumParams, describe
 
-__all__ = ["Table", "derived_table", "parameter_table"]
+__all__ = ["Table", "derived_table", "format_value", "parameter_table"]
+
+
+def format_value(x: Any, digits: int = 4) -> str:
+    """Short, stable text for a value: ``digits`` significant figures."""
+    if x is None:
+        return "—"
+    if isinstance(x, bool):
+        return str(x)
+    if isinstance(x, str):
+        return x
+    if isinstance(x, Real):
+        v = float(x)
+        if v == 0:
+            return "0"
+        return f"{v:.{digits}g}"
+    if isinstance(x, Complex):
+        re_, im = format_value(x.real, digits), format_value(abs(x.imag), digits)
+        sign = "-" if x.imag < 0 else "+"
+        return f"{re_} {sign} {im}j"
+    if hasattr(x, "tolist"):
+        return format_value(x.tolist(), digits)
+    if isinstance(x, (list, tuple)):
+        return "[" + ", ".join(format_value(i, digits) for i in x) + "]"
+    return str(x)
 
 
 class Table:

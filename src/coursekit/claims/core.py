@@ -1,4 +1,4 @@
-"""The audit spine: every number the course takes from a source, recomputed.
+"""Claim, tolerance and result types, and the verdict logic.
 
 A :class:`Claim` records one equation, table value or reported number of a
 source: where the source prints it, what it is, the published value, how to
@@ -15,7 +15,8 @@ a claim runs the recomputation and derives a verdict from the numbers:
     ``recompute`` function), for example a measured mass.
 
 If the computed verdict is not the asserted one, the prose has drifted from the
-numbers: :func:`audit` reports it and ``python -m coursekit audit`` exits 1.
+numbers: the audit table (:mod:`coursekit.views.audit`) reports it and
+``python -m coursekit audit`` exits 1.
 
 Comparison rule (documented once, used everywhere): a published number ``p``
 agrees with a recomputed number ``r`` when ``|p - r| <= abs + rel * |r|``
@@ -23,33 +24,25 @@ agrees with a recomputed number ``r`` when ``|p - r| <= abs + rel * |r|``
 length; complex numbers compare by modulus of the difference; strings and
 booleans must be equal. A claim may pass its own ``compare`` function instead,
 for example to test that a symbolic difference simplifies to zero.
+
+A claim names its source by key. The book's two sources are :data:`SOURCES`;
+:func:`register_source` adds another key (a plant defined in a test, a new
+report), so that a claim on it needs no edit here.
+
+This module imports nothing else of :mod:`coursekit`, on purpose, so that the
+claims core depends on no computation it checks: its one small input check (a
+tolerance part is a finite real >= 0) is written here rather than taken from
+:mod:`coursekit.validators`.
 """
 
 from __future__ import annotations
 
-import html
 import math
 import re
-from collections.abc import Callable, Iterable, Sequence
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
-from functools import lru_cache
 from numbers import Complex, Real
 from typing import Any, Literal, get_args
-
-__all__ = [
-    "CAUSES",
-    "SOURCES",
-    "VERDICTS",
-    "AuditTable",
-    "Cause",
-    "Claim",
-    "ClaimResult",
-    "Registry",
-    "Tolerance",
-    "Verdict",
-    "default_registry",
-    "values_agree",
-]
 
 Verdict = Literal["reproduced", "differs", "not-checkable"]
 Cause = Literal["arithmetic", "typo", "sign", "model", "method", "inconsistent-data"]
@@ -57,6 +50,7 @@ Source = Literal["cintra2021", "teles2019"]
 
 VERDICTS: tuple[str, ...] = get_args(Verdict)
 CAUSES: tuple[str, ...] = get_args(Cause)
+#: The book's sources (the audit command's ``--source`` choices).
 SOURCES: tuple[str, ...] = get_args(Source)
 
 #: The contract's JSON fields, in order.
@@ -66,6 +60,54 @@ FIELDS: tuple[str, ...] = (
 )
 
 _ID_RE = re.compile(r"^[a-z0-9][a-z0-9_\-]*(\.[a-z0-9][a-z0-9_\-]*)+$")
+
+#: A source key: the first author's name and the year, as in the bibliography.
+_SOURCE_KEY_RE = re.compile(r"^[a-z]+[0-9]{4}[a-z]?$")
+
+#: Every source key a claim may name, with its citation (the book's sources first).
+_CITATIONS: dict[str, str] = {
+    "cintra2021": "Cintra (2021), Modelagem e controle de um pêndulo invertido sobre duas rodas, "
+                  "undergraduate thesis, UFT",
+    "teles2019": "Teles, Cardoso, Santos and Farias (2019), Controle de posição de um sistema "
+                 "pêndulo-hélice, course report, UFAM",
+}
+
+
+def register_source(key: str, citation: str) -> str:
+    """Let claims name one more source; returns ``key``.
+
+    ``key`` is a lower-case name followed by a four-digit year and an optional
+    letter (``"smith2024"``, ``"smith2024b"``); ``citation`` says what it is.
+    Registering the same key again with the same citation does nothing; with a
+    different citation it raises :class:`ValueError`. The book's own sources
+    (:data:`SOURCES`) are registered from the start.
+    """
+    if not isinstance(key, str) or not _SOURCE_KEY_RE.fullmatch(key):
+        raise ValueError(
+            f"source key must be a lower-case name and a year like 'smith2024', got {key!r}"
+        )
+    if not isinstance(citation, str) or not citation.strip():
+        raise ValueError(f"citation must be a non-empty string (source {key!r})")
+    known = _CITATIONS.get(key)
+    if known is not None and known != citation:
+        raise ValueError(f"source {key!r} is already registered as {known!r}")
+    _CITATIONS[key] = citation
+    return key
+
+
+def registered_sources() -> dict[str, str]:
+    """Every source key a claim may name, mapped to its citation."""
+    return dict(_CITATIONS)
+
+
+def check_source(source: object) -> str:
+    """``source`` if it is a registered source key, else :class:`ValueError`."""
+    if not isinstance(source, str) or source not in _CITATIONS:
+        raise ValueError(
+            f"source must be one of {tuple(_CITATIONS)} (add a key with register_source), "
+            f"got {source!r}"
+        )
+    return source
 
 
 def _check_tol_part(name: str, value: object) -> float:
@@ -153,8 +195,7 @@ class Claim:
             raise ValueError(
                 f"id must be a dotted lower-case name like 'twip.table3.m_p', got {self.id!r}"
             )
-        if self.source not in SOURCES:
-            raise ValueError(f"source must be one of {SOURCES}, got {self.source!r}")
+        check_source(self.source)
         for name in ("where", "quantity", "note"):
             value = getattr(self, name)
             if not isinstance(value, str) or not value.strip():
@@ -266,194 +307,3 @@ def to_jsonable(x: Any) -> Any:
     if isinstance(x, (list, tuple)):
         return [to_jsonable(i) for i in x]
     return str(x)
-
-
-def format_value(x: Any, digits: int = 4) -> str:
-    """Short, stable text for a value: ``digits`` significant figures."""
-    if x is None:
-        return "—"
-    if isinstance(x, bool):
-        return str(x)
-    if isinstance(x, str):
-        return x
-    if isinstance(x, Real):
-        v = float(x)
-        if v == 0:
-            return "0"
-        return f"{v:.{digits}g}"
-    if isinstance(x, Complex):
-        re_, im = format_value(x.real, digits), format_value(abs(x.imag), digits)
-        sign = "-" if x.imag < 0 else "+"
-        return f"{re_} {sign} {im}j"
-    if hasattr(x, "tolist"):
-        return format_value(x.tolist(), digits)
-    if isinstance(x, (list, tuple)):
-        return "[" + ", ".join(format_value(i, digits) for i in x) + "]"
-    return str(x)
-
-
-class Registry:
-    """An ordered collection of claims with unique ids."""
-
-    def __init__(self, claims: Iterable[Claim] = ()) -> None:
-        self._claims: dict[str, Claim] = {}
-        for c in claims:
-            self.add(c)
-
-    def add(self, claim: Claim) -> Claim:
-        if not isinstance(claim, Claim):
-            raise ValueError(f"claim must be a Claim, got {type(claim).__name__}")
-        if claim.id in self._claims:
-            raise ValueError(f"duplicate claim id {claim.id!r}")
-        self._claims[claim.id] = claim
-        return claim
-
-    def __len__(self) -> int:
-        return len(self._claims)
-
-    def __iter__(self):  # type: ignore[no-untyped-def]
-        return iter(self._claims.values())
-
-    def __contains__(self, claim_id: object) -> bool:
-        return claim_id in self._claims
-
-    def get(self, claim_id: str) -> Claim:
-        try:
-            return self._claims[claim_id]
-        except KeyError:
-            raise KeyError(f"no claim with id {claim_id!r}") from None
-
-    def select(self, source: str | None = None,
-               prefix: str | Sequence[str] | None = None) -> list[Claim]:
-        """Claims of one source and/or whose id starts with ``prefix``.
-
-        A prefix matches whole dotted segments: ``"twip.table3"`` matches
-        ``"twip.table3.g"`` but not ``"twip.table30.x"``. Several prefixes may be
-        given as a tuple or list; a claim matching any of them is selected.
-        """
-        if source is not None and source not in SOURCES:
-            raise ValueError(f"source must be one of {SOURCES}, got {source!r}")
-        prefixes: tuple[str, ...] | None
-        if prefix is None:
-            prefixes = None
-        elif isinstance(prefix, str):
-            prefixes = (prefix,)
-        else:
-            prefixes = tuple(prefix)
-        if prefixes is not None:
-            for p in prefixes:
-                if not isinstance(p, str) or not p.strip(".").strip():
-                    raise ValueError(f"prefix must be a non-empty dotted name, got {p!r}")
-        out = []
-        for c in self:
-            if source is not None and c.source != source:
-                continue
-            if prefixes is not None and not any(
-                c.id == p.rstrip(".") or c.id.startswith(p.rstrip(".") + ".") for p in prefixes
-            ):
-                continue
-            out.append(c)
-        return out
-
-    def evaluate(self, source: str | None = None,
-                 prefix: str | Sequence[str] | None = None) -> list[ClaimResult]:
-        return [c.evaluate() for c in self.select(source=source, prefix=prefix)]
-
-    def table(self, source: str | None = None, prefix: str | Sequence[str] | None = None,
-              verdicts: Sequence[str] | None = None) -> AuditTable:
-        """An :class:`AuditTable` for a chapter (by id prefix) or a source."""
-        results = self.evaluate(source=source, prefix=prefix)
-        if verdicts is not None:
-            results = [r for r in results if r.computed_verdict in verdicts]
-        return AuditTable(results)
-
-
-_COLUMNS = ("id", "where", "quantity", "published", "recomputed", "unit", "verdict", "cause")
-
-
-class AuditTable:
-    """Evaluated claims, shown as text (plain repr) and HTML (in the book)."""
-
-    def __init__(self, results: Sequence[ClaimResult]) -> None:
-        self.results = list(results)
-
-    @property
-    def all_agree(self) -> bool:
-        return all(r.agrees for r in self.results)
-
-    @property
-    def disagreements(self) -> list[ClaimResult]:
-        return [r for r in self.results if not r.agrees]
-
-    def counts(self) -> dict[str, int]:
-        out = {v: 0 for v in (*VERDICTS, "error")}
-        for r in self.results:
-            out[r.computed_verdict] += 1
-        return {k: v for k, v in out.items() if v or k != "error"}
-
-    def rows(self) -> list[dict[str, str]]:
-        rows = []
-        for r in self.results:
-            c = r.claim
-            verdict = r.computed_verdict if r.agrees else f"{r.computed_verdict} (asserted {c.verdict})"
-            rows.append({
-                "id": c.id,
-                "where": f"{c.source} {c.where}",
-                "quantity": c.quantity,
-                "published": format_value(c.published, digits=6),
-                "recomputed": format_value(r.recomputed),
-                "unit": c.unit,
-                "verdict": verdict,
-                "cause": c.cause or "",
-                "note": c.note if r.error is None else f"{c.note} [recompute failed: {r.error}]",
-            })
-        return rows
-
-    def summary(self) -> str:
-        counts = ", ".join(f"{n} {v}" for v, n in self.counts().items())
-        state = "all verdicts agree with the text" if self.all_agree else (
-            f"{len(self.disagreements)} verdict(s) DISAGREE with the text")
-        return f"{len(self.results)} claims: {counts}; {state}"
-
-    def to_text(self, columns: Sequence[str] = _COLUMNS, max_width: int = 40) -> str:
-        rows = self.rows()
-
-        def cut(s: str) -> str:
-            return s if len(s) <= max_width else s[: max_width - 1] + "…"
-
-        cells = [[row[c] if c == "id" else cut(row[c]) for c in columns] for row in rows]
-        widths = [max([len(h)] + [len(r[i]) for r in cells]) for i, h in enumerate(columns)]
-        line = lambda vals: "  ".join(v.ljust(w) for v, w in zip(vals, widths)).rstrip()  # noqa: E731
-        out = [line(list(columns)), line(["-" * w for w in widths])]
-        out += [line(r) for r in cells]
-        out.append("")
-        out.append(self.summary())
-        return "\n".join(out)
-
-    def __repr__(self) -> str:
-        return self.to_text()
-
-    def _repr_html_(self) -> str:
-        head = "".join(f"<th>{html.escape(h)}</th>" for h in (*_COLUMNS, "note"))
-        body = []
-        for row, r in zip(self.rows(), self.results):
-            cls = f"verdict-{r.computed_verdict}" + ("" if r.agrees else " verdict-disagrees")
-            tds = "".join(
-                f"<td><code>{html.escape(row[c])}</code></td>" if c == "id"
-                else f"<td>{html.escape(row[c])}</td>"
-                for c in (*_COLUMNS, "note")
-            )
-            body.append(f'<tr class="{cls}">{tds}</tr>')
-        return (
-            '<div class="audit-table"><table class="table">'
-            f"<thead><tr>{head}</tr></thead><tbody>{''.join(body)}</tbody></table>"
-            f"<p><em>{html.escape(self.summary())}</em></p></div>"
-        )
-
-
-@lru_cache(maxsize=1)
-def default_registry() -> Registry:
-    """All of the course's claims, from every module in :mod:`coursekit.claimsets`."""
-    from coursekit.claimsets import all_claims
-
-    return Registry(all_claims())

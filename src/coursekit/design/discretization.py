@@ -1,4 +1,4 @@
-"""The discrete PID: difference equation, coefficients and a controller object.
+"""The discrete PID's difference equation, derived with SymPy and checked against cintra2021.
 
 The continuous PID (parallel form, cintra2021 Eq. (3))
 
@@ -22,11 +22,12 @@ that is the *velocity* (incremental) form of the difference equation
 .. math:: u[k] = u[k-1] + a\\,e[k] + b\\,e[k-1] + c\\,e[k-2],
 
 with :math:`a = K_p + K_i T/2 + K_d/T`, :math:`b = -K_p + K_i T/2 - 2K_d/T`,
-:math:`c = K_d/T`. :func:`derive_difference_equation` derives this with SymPy
-step by step (nothing is typed in), :func:`pid_coefficients` evaluates it,
-:class:`DiscretePID` runs it with output limits, and
+:math:`c = K_d/T`. Deriving this is the lesson, so it is done here with SymPy
+step by step (:func:`derive_difference_equation`; nothing is typed in), and
 :func:`check_thesis_equations` compares the derivation with the equations the
-thesis prints.
+thesis prints. The numbers are evaluated by
+:func:`coursekit.design.pid.pid_coefficients` and run by
+:class:`coursekit.design.pid.PID` (the tests check both against this derivation).
 
 Sign convention (the same everywhere in the package): the error is
 :math:`e = r - y` (reference minus measurement) and the controller output is
@@ -35,81 +36,23 @@ Sign convention (the same everywhere in the package): the error is
 
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass, field
-from numbers import Real
-from typing import Any, Literal
+from typing import Any
 
-import control
-import numpy as np
 import sympy as sp
 
+from coursekit.design.pid import pid_coefficients
+
 __all__ = [
-    "AntiWindup",
     "DifferenceEquationDerivation",
-    "DiscretePID",
     "EquationCheck",
     "THESIS_EQ102",
     "THESIS_GAINS",
     "THESIS_SAMPLE_TIME",
     "check_thesis_equations",
     "derive_difference_equation",
-    "pid_coefficients",
     "thesis_equations",
-    "validate_gain",
-    "validate_sample_time",
 ]
-
-
-# --------------------------------------------------------------------------
-# validation helpers (shared with coursekit.simulate)
-# --------------------------------------------------------------------------
-def _real(name: str, value: object) -> float:
-    """``value`` as a float, or ValueError naming ``name`` if it is not a real number."""
-    if isinstance(value, bool) or not isinstance(value, (Real, np.floating, np.integer)):
-        raise ValueError(f"{name} must be a real number, got {type(value).__name__} {value!r}")
-    v = float(value)  # type: ignore[arg-type]
-    if math.isnan(v):
-        raise ValueError(f"{name} must be a number, got NaN")
-    return v
-
-
-def validate_sample_time(value: object, name: str = "sample_time") -> float:
-    """Return the sample time as a float; it must be a finite real number > 0.
-
-    Zero, negative, NaN and infinite values raise :class:`ValueError` naming
-    ``name``.
-    """
-    v = _real(name, value)
-    if math.isinf(v):
-        raise ValueError(f"{name} must be finite, got {v}")
-    if v <= 0.0:
-        raise ValueError(f"{name} must be positive, got {v}")
-    return v
-
-
-def validate_gain(value: object, name: str) -> float:
-    """Return a controller gain as a float; it must be finite (any sign).
-
-    Negative gains are allowed on purpose: a plant with negative gain may need
-    them. NaN and infinite values raise :class:`ValueError` naming ``name``.
-    """
-    v = _real(name, value)
-    if math.isinf(v):
-        raise ValueError(f"{name} must be finite, got {v}")
-    return v
-
-
-def _validate_limits(u_min: object, u_max: object) -> tuple[float, float]:
-    lo = _real("u_min", u_min)
-    hi = _real("u_max", u_max)
-    if lo == math.inf:
-        raise ValueError("u_min must be below +inf")
-    if hi == -math.inf:
-        raise ValueError("u_max must be above -inf")
-    if not lo < hi:
-        raise ValueError(f"u_min must be less than u_max, got u_min={lo}, u_max={hi}")
-    return lo, hi
 
 
 # --------------------------------------------------------------------------
@@ -408,149 +351,3 @@ def check_thesis_equations() -> list[EquationCheck]:
             printed, value, printed - value, bool(same),
             note=f"printed to {dec} decimals; recomputed {value:.6f}"))
     return checks
-
-
-# --------------------------------------------------------------------------
-# numbers
-# --------------------------------------------------------------------------
-def pid_coefficients(kp: float, ki: float, kd: float, sample_time: float) -> tuple[float, float, float]:
-    """The coefficients ``(a, b, c)`` of ``u[k] = u[k-1] + a e[k] + b e[k-1] + c e[k-2]``.
-
-    ``a = kp + ki*T/2 + kd/T``, ``b = -kp + ki*T/2 - 2*kd/T``, ``c = kd/T``
-    (Tustin integral, backward-Euler derivative; see
-    :func:`derive_difference_equation`, which the tests check this against).
-    """
-    t = validate_sample_time(sample_time)
-    kp = validate_gain(kp, "kp")
-    ki = validate_gain(ki, "ki")
-    kd = validate_gain(kd, "kd")
-    return (kp + ki * t / 2.0 + kd / t,
-            -kp + ki * t / 2.0 - 2.0 * kd / t,
-            kd / t)
-
-
-AntiWindup = Literal["clamp-stored-output", "conditional-integration"]
-_ANTI_WINDUP: tuple[str, ...] = ("clamp-stored-output", "conditional-integration")
-
-
-@dataclass(eq=False)
-class DiscretePID:
-    """A discrete PID (Tustin integral, backward-Euler derivative) with output limits.
-
-    Without limits, every call of :meth:`update` computes, with
-    ``e[k] = reference - measurement``, the velocity-form difference equation
-
-    ``u[k] = u[k-1] + a e[k] + b e[k-1] + c e[k-2]``
-
-    (``a, b, c`` from :func:`pid_coefficients`), in both anti-windup modes.
-    With limits ``u_min < u_max`` (default unbounded) the output is clipped,
-    ``u[k] = clip(v, u_min, u_max)``, and what the controller *remembers*
-    depends on ``anti_windup``:
-
-    ``"clamp-stored-output"`` (default; cintra2021's firmware, Appendix XIII)
-        the velocity form above, storing the *clipped* ``u[k]`` as the next
-        ``u[k-1]``. In the velocity form the stored output is the controller's
-        whole memory of its integral, so the integral cannot wind up beyond the
-        limit, and when the increment ``a e[k] + b e[k-1] + c e[k-2]`` points
-        back into the band (e.g. the error changes sign) the output leaves
-        saturation on that same sample. The price: the stored output also
-        forgets the *proportional and derivative* parts that were clipped, and
-        the later increments still subtract them. After a step in the error
-        that saturates the output, the next sample's increment
-        ``(a + b) e = -(K_d/T - K_i T/2) e`` (the end of the derivative kick)
-        can throw the output to the *opposite* limit, from where only the
-        integral brings it back, at ``K_i T e`` per sample. The tests show this
-        on the thesis's gains.
-    ``"conditional-integration"``
-        the same controller in position form, ``u = K_p e + I + K_d (e[k] - e[k-1])/T``
-        with the Tustin integral ``I += K_i T (e[k] + e[k-1]) / 2``, except that
-        the integral is frozen while the output is saturated and the increment
-        would push it further into saturation. P and D are never forgotten;
-        the integral does not wind up.
-
-    Gains may have either sign but must be finite; ``sample_time`` must be
-    positive and finite. Invalid values raise :class:`ValueError` naming the
-    parameter, also when assigned after construction.
-    """
-
-    kp: float
-    ki: float
-    kd: float
-    sample_time: float
-    u_min: float = -math.inf
-    u_max: float = math.inf
-    anti_windup: AntiWindup = "clamp-stored-output"
-    _u1: float = field(default=0.0, init=False, repr=False)
-    _e1: float = field(default=0.0, init=False, repr=False)
-    _e2: float = field(default=0.0, init=False, repr=False)
-    _integral: float = field(default=0.0, init=False, repr=False)
-
-    def __setattr__(self, name: str, value: Any) -> None:
-        if name in {"kp", "ki", "kd"}:
-            value = validate_gain(value, name)
-        elif name == "sample_time":
-            value = validate_sample_time(value)
-        elif name in {"u_min", "u_max"}:
-            value = _real(name, value)
-            other = "u_max" if name == "u_min" else "u_min"
-            if other in self.__dict__:
-                lo, hi = (value, self.__dict__[other]) if name == "u_min" else (self.__dict__[other], value)
-                _validate_limits(lo, hi)
-        elif name == "anti_windup" and value not in _ANTI_WINDUP:
-            raise ValueError(f"anti_windup must be one of {_ANTI_WINDUP}, got {value!r}")
-        object.__setattr__(self, name, value)
-
-    def __post_init__(self) -> None:
-        _validate_limits(self.u_min, self.u_max)
-
-    @property
-    def coefficients(self) -> tuple[float, float, float]:
-        """``(a, b, c)`` of the difference equation for the current gains and sample time."""
-        return pid_coefficients(self.kp, self.ki, self.kd, self.sample_time)
-
-    @property
-    def state(self) -> tuple[float, float, float]:
-        """``(u[k-1], e[k-1], e[k-2])``: the memory of the velocity form."""
-        return self._u1, self._e1, self._e2
-
-    @property
-    def integral(self) -> float:
-        """The integral term ``I`` of the position form (``"conditional-integration"`` only; else 0)."""
-        return self._integral
-
-    def reset(self) -> None:
-        """Forget the past: ``u[k-1] = e[k-1] = e[k-2] = I = 0``."""
-        self._u1 = self._e1 = self._e2 = self._integral = 0.0
-
-    def update(self, reference: float, measurement: float) -> float:
-        """One sample: error ``e = reference - measurement``, returns the limited output ``u[k]``."""
-        r = _real("reference", reference)
-        y = _real("measurement", measurement)
-        return self.update_error(r - y)
-
-    def update_error(self, error: float) -> float:
-        """One sample driven by the error directly (``e[k] = error``); returns ``u[k]``."""
-        e = _real("error", error)
-        if self.anti_windup == "clamp-stored-output":
-            a, b, c = self.coefficients
-            v = self._u1 + a * e + b * self._e1 + c * self._e2
-            u = min(max(v, self.u_min), self.u_max)
-        else:
-            T = self.sample_time
-            p_and_d = self.kp * e + self.kd * (e - self._e1) / T
-            step = self.ki * T * (e + self._e1) / 2.0
-            v = p_and_d + self._integral + step
-            pushing_out = (v > self.u_max and step > 0.0) or (v < self.u_min and step < 0.0)
-            if not pushing_out:
-                self._integral += step
-            u = min(max(p_and_d + self._integral, self.u_min), self.u_max)
-        self._u1, self._e2, self._e1 = u, self._e1, e
-        return u
-
-    def as_transfer_function(self) -> control.TransferFunction:
-        """The controller ``U(z)/E(z) = (a z^2 + b z + c) / (z^2 - z)`` with ``dt = sample_time``.
-
-        This is the linear controller: output limits are not part of it.
-        """
-        a, b, c = self.coefficients
-        return control.tf([a, b, c], [1.0, -1.0, 0.0], self.sample_time)

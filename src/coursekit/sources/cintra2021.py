@@ -1,0 +1,160 @@
+"""Every number the course takes from cintra2021, typed once.
+
+Citation: Gabriel Cintra, *Modelagem e controle de um pêndulo invertido sobre
+duas rodas* (modelling and control of a two-wheeled inverted pendulum),
+undergraduate thesis (Bacharelado em Engenharia Elétrica), Fundação Universidade
+Federal do Tocantins (UFT), Campus de Palmas, 2021, 103 f. Advisor: Alex
+Vilarindo Menezes. Cite as ``cintra2021``.
+
+The thesis is in Portuguese and prints decimal commas (``0,850``); here they are
+points. Labels are the course's English renderings of the thesis's own:
+*Equação (64)* is ``Eq. (64)``, *Tabela 3* is ``Table 3``, *Figura 43* is
+``Fig. 43``, *Seção 5.4* is ``Section 5.4``; *Apêndice XI* keeps its name.
+
+How to add a number:
+
+1. find it in the thesis and note its label exactly as printed;
+2. add one constant below, in the order of the thesis, named in the problem's
+   words with its label as prefix (``EQ74_PD_ZERO``, ``TABLE3_WHEEL_MASS``,
+   ``APPENDIX_XI_...``): ``Published(value, unit, where, quantity)``; group
+   numbers that belong together (a plant's coefficients, a PID's three gains) in
+   one tuple, with a tuple of units if they differ;
+3. if the thesis prints the same number again under another label, do not type
+   it twice: build the second constant from the first one's ``.value``;
+4. read it from here everywhere else (``from coursekit.sources import
+   cintra2021 as src``; ``src.EQ74_PD_ZERO.value``); ``tests/test_sources.py``
+   fails if the literal appears anywhere else under ``src/coursekit``.
+
+Only numbers the thesis prints belong here, not the course's recomputations.
+"""
+
+from __future__ import annotations
+
+from coursekit.sources import Published
+
+KEY = "cintra2021"
+CITATION = (
+    "Cintra, G. (2021). Modelagem e controle de um pêndulo invertido sobre duas rodas. "
+    "Undergraduate thesis, Fundação Universidade Federal do Tocantins, Palmas."
+)
+
+# ------------------------------------------------------------------ Chapter 4: the model
+#: Eq. (18): a 1.8 degree stepper, PPR = 360 / 1.8 = 200.
+EQ18_STEP_ANGLE = Published(1.8, "deg", "Eq. (18)", "step angle of the stepper motor")
+EQ18_FULL_STEPS_PER_REV = Published(200, "steps/rev", "Eq. (18)", "full steps per revolution, PPR")
+
+#: Section 4.5: the linearization holds for |theta_p| <= 10 degrees.
+SECTION_4_5_LINEAR_RANGE = Published(10.0, "deg", "Section 4.5",
+                                     "largest tilt |theta_p| for which the linearized model is used")
+
+# Table 3 (Section 4.8.6): the physical parameters, in the table's order.
+TABLE3_GRAVITY = Published(9.807, "m/s^2", "Table 3", "acceleration of gravity g")
+TABLE3_CHASSIS_MASS = Published(0.850, "kg", "Table 3", "chassis mass m_p", printed="0.850")
+TABLE3_CHASSIS_INERTIA = Published(0.0039, "kg m^2", "Table 3",
+                                   "chassis moment of inertia J_p, from Eq. (62)")
+TABLE3_WHEEL_RADIUS = Published(0.040, "m", "Table 3", "wheel radius R", printed="0.040")
+TABLE3_WHEEL_INERTIA = Published(0.0000928, "kg m^2", "Table 3",
+                                 "wheel moment of inertia J_r, from Eq. (63)", printed="0.0000928")
+TABLE3_WHEEL_MASS = Published(0.116, "kg", "Table 3", "mass of one wheel with its motor rotor m_r")
+TABLE3_CHASSIS_HEIGHT = Published(0.160, "m", "Table 3", "chassis height H", printed="0.160")
+TABLE3_CHASSIS_WIDTH = Published(0.075, "m", "Table 3", "chassis width L")
+TABLE3_AXLE_TO_COM = Published(0.045, "m", "Table 3",
+                               "distance l from the wheel axle to the centre of mass")
+
+#: Eq. (64), left: G(s) = -0.003447 s / (0.004103 s^2 - 0.3751) from Table 3.
+EQ64_UNNORMALIZED = Published(
+    (-0.003447, 0.004103, -0.3751), "", "Eq. (64)",
+    "coefficients -(C + D) R, A - E and -B of -(C + D) R s / ((A - E) s^2 - B)")
+#: Eq. (64), right: G(s) = -0.8401 s / (s^2 - 91.4209), so b = -0.8401 and a0 = -91.4209.
+EQ64_PLANT = Published((-0.8401, -91.4209), "", "Eq. (64)",
+                       "gain b and constant term a0 of G(s) = b s / (s^2 + a0), normalised")
+#: Eq. (65): G(s) = -0.8401 s / ((s - 9.991)(s + 9.151)): the roots 9.991 and -9.151.
+EQ65_FACTORS = Published((9.991, -9.151), "rad/s", "Eq. (65)",
+                         "roots of the factorised denominator (s - 9.991)(s + 9.151)")
+
+# ------------------------------------------------------------------ Section 5.3: the root-locus PID
+#: Section 5.3's requirements: settling time up to 0.5 s, overshoot at most 10 %,
+#: steady-state error below 2 %.
+SECTION_5_3_SETTLING_TIME = Published(0.5, "s", "Section 5.3", "required settling time T_a (at most)")
+SECTION_5_3_OVERSHOOT = Published(10.0, "%", "Section 5.3", "required overshoot OS (at most)")
+SECTION_5_3_STEADY_STATE_ERROR = Published(2.0, "%", "Section 5.3",
+                                           "required steady-state error (strictly below)")
+
+EQ67_DAMPING_RATIO = Published(0.591, "", "Eq. (67)", "damping ratio xi for 10 % overshoot")
+EQ68_NATURAL_FREQUENCY = Published(13.533, "rad/s", "Eq. (68)",
+                                   "natural frequency omega_n = 4 / (T_a xi)")
+EQ69_DESIGN_POLE = Published(complex(-8.0, 10.915), "rad/s", "Eq. (69)",
+                             "upper design pole P_d = -8 + j10.915")
+
+#: Eq. (72): theta_z = (148.14 + 81.858) - (126.24) = 103.758 degrees.
+EQ72_RHP_POLE_ANGLE = Published(148.14, "deg", "Eq. (72)", "angle from the pole at +9.5616 to P_d")
+EQ72_LHP_POLE_ANGLE = Published(81.858, "deg", "Eq. (72)", "angle from the pole at -9.5616 to P_d")
+EQ72_ZERO_ANGLE = Published(126.24, "deg", "Eq. (72)", "angle from the plant's zero at the origin to P_d")
+EQ72_PD_ZERO_ANGLE = Published(103.758, "deg", "Eq. (72)",
+                               "angle theta_z the PD zero must contribute at P_d")
+
+EQ74_PD_ZERO = Published(5.3277, "", "Eq. (74)",
+                         "PD zero z_c (zero at s = -z_c); repeated in Eqs. (75), (78), (84), (85), (89)")
+EQ77_PD_GAIN = Published(1.7846, "", "Eq. (77)", "PD gain K_PD; repeated in Eq. (78)")
+#: Eq. (79): G(s) G_PD = (-0.8401 s^2 - 4.5134 s) / (s^2 - 91.4209).
+EQ79_NUMERATOR = Published((EQ64_PLANT.value[0], -4.5134), "", "Eq. (79)",
+                           "coefficients of s^2 and s in the numerator of G(s)(s + z_c)")
+EQ80_PI_ZERO = Published(0.1, "", "Eq. (80)",
+                         "PI zero (zero at s = -0.1); repeated in Eqs. (83), (84), (89)")
+EQ82_PID_GAIN = Published(1.7924, "", "Eq. (82)",
+                          "gain K = K_PI of the PID from the magnitude condition; "
+                          "repeated in Eqs. (83), (84), (85), (88)")
+#: Eq. (85) prints the PI zero as (s + 0.01) (a typo for 0.1).
+EQ85_PI_ZERO = Published(0.01, "", "Eq. (85)", "PI zero in the factored G_PID(s), as printed")
+#: Eqs. (86)-(88): K_p = 9.7289, K_i = 0.9549, K_d = 1.7924 (K_d is K of Eq. (82)).
+EQS86_88_PID_GAINS = Published((9.7289, 0.9549, EQ82_PID_GAIN.value), ("", "1/s", "s"),
+                               "Eqs. (86)-(88)", "PID gains (K_p, K_i, K_d), parallel form")
+#: Eq. (89): G_MF(s) = 2.9772 (s + 5.3277)(s + 0.1) / (s^2 + 16.16 s + 182.4).
+EQ89_CLOSED_LOOP = Published((2.9772, 16.16, 182.4), ("", "1/s", "1/s^2"), "Eq. (89)",
+                             "closed-loop gain, and the s and constant coefficients of its denominator")
+
+# ------------------------------------------------------------------ Section 5.4: the discrete PID
+#: Section 5.4: T_a = 5 ms, the program's execution time (also Eq. (102)'s).
+SECTION_5_4_SAMPLE_TIME = Published(0.005, "s", "Section 5.4", "sample time T_a")
+#: Section 5.4: "a sample time fifteen times shorter than the settling time".
+SECTION_5_4_RULE_OF_THUMB_RATIO = Published(15, "", "Section 5.4",
+                                            "settling time / sample time of the rule of thumb")
+#: Eq. (102): u(k) = u(k - 1) + 368.22 e(k) - 726.7 e(k - 1) + 358.49 e(k - 2).
+EQ102_COEFFICIENTS = Published((368.22, -726.7, 358.49), "", "Eq. (102)",
+                               "coefficients (a, b, c) of e(k), e(k - 1), e(k - 2) for T_a = 5 ms")
+
+# ------------------------------------------------------------------ the scripts and the firmware
+#: Apêndice IV (and X): "O ganho encontrado foi K = 2.7949", a comment in the script.
+APPENDIX_IV_COMMENT_GAIN = Published(2.7949, "", "Apêndice IV", "PID gain K quoted in the script's comment")
+
+#: Apêndice XI: unsigned long sampleTime = 5000; // unit: microseconds.
+APPENDIX_XI_SAMPLE_TIME = Published(5000, "µs", "Apêndice XI", "main loop period sampleTime")
+#: Apêndice XI: stabilityKp = 12.0, stabilityKi = 1.00, stabilityKd = 2.00 (initial values,
+#: replaced by readEEProm() in setup()).
+APPENDIX_XI_STABILITY_GAINS = Published(
+    (12.0, 1.0, 2.0), "speed unit/deg", "Apêndice XI",
+    "initial stability PID gains (stabilityKp, stabilityKi, stabilityKd), per loop period "
+    "since updatePID sets Ta = 1.0", printed=("12.0", "1.00", "2.00"))
+#: Apêndice XIII: dPID::updatePID overwrites the period, Ta = 1.0.
+APPENDIX_XIII_TA = Published(1.0, "", "Apêndice XIII", "period Ta that updatePID uses for a, b, c")
+#: Apêndice XI: #define MAX_SPEED 300, const float speedLimit = 300.0.
+APPENDIX_XI_SPEED_LIMIT = Published(300, "speed unit", "Apêndice XI",
+                                    "limit of the stability PID's output (MAX_SPEED, speedLimit)")
+#: Apêndice XI: #define MAX_ACCEL 10.
+APPENDIX_XI_MAX_ACCEL = Published(10, "speed unit", "Apêndice XI",
+                                  "largest change of the motor speed per loop period (MAX_ACCEL)")
+#: Apêndice XI: balancing starts when abs(currentAngle) < 5.
+APPENDIX_XI_ENGAGE_ANGLE = Published(5, "deg", "Apêndice XI", "tilt below which balancing starts")
+#: Apêndice XI: ramp angulo(0.05, 0.1, 5.0) (inc, dec, limit of the ramp class, Apêndice XVII).
+APPENDIX_XI_ANGLE_RAMP = Published((0.05, 0.1, 5.0), "deg", "Apêndice XI",
+                                   "set-point ramp: increment and decrement per loop period, limit")
+#: Apêndice XI: timer_period = 2000000.0 / (speedMotor1 * 25.0), a 2 MHz timer.
+APPENDIX_XI_PULSES_PER_SPEED_UNIT = Published(25.0, "pulse/s", "Apêndice XI",
+                                              "STEP pulses per second per speed unit")
+
+# ------------------------------------------------------------------ Chapter 7: results
+#: Section 7.2 on Fig. 43: released at about 3 degrees.
+FIG43_RELEASE_ANGLE = Published(3.0, "deg", "Fig. 43", "tilt the robot is released from")
+#: Section 7.2 on Fig. 45: started close to 5 degrees, set-point changed every 2 s.
+FIG45_START_ANGLE = Published(5.0, "deg", "Fig. 45", "tilt the robot is started from")
+FIG45_SETPOINT_PERIOD = Published(2.0, "s", "Fig. 45", "period of the programmed set-point changes")

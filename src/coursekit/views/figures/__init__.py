@@ -1,0 +1,1 @@
+"""Figures of each chapter, drawn with matplotlib from data the studies compute."""

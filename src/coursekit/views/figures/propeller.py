@@ -1,0 +1,185 @@
+"""Chapter 8's tables and figures (and chapter 7's): the propeller pendulum's tuning methods.
+
+The data come from :mod:`coursekit.propeller_tuning_study` and
+:mod:`coursekit.design`; this module only lays them out. Tables are
+:class:`coursekit.views.tables.Table` (plain text for nbval, HTML for the book);
+figures are matplotlib (imported only when a figure is drawn).
+"""
+
+from __future__ import annotations
+
+import logging
+import math
+from collections.abc import Mapping, Sequence
+from typing import Any
+
+import numpy as np
+
+from coursekit import validators
+from coursekit.design.loops import as_lti, as_siso_tf
+from coursekit.design.stability import proportional_loop
+from coursekit.propeller_tuning_study import (
+    REQUIREMENT,
+    Requirement,
+    damping_variants,
+    designs,
+    robustness,
+    step_samples,
+)
+from coursekit.views.tables import Table
+
+__all__ = [
+    "bode_figure",
+    "damping_variants_table",
+    "method_table",
+    "proportional_sweep_figure",
+    "robustness_table",
+    "step_figure",
+]
+
+
+# --------------------------------------------------------------------------------------
+# tables
+# --------------------------------------------------------------------------------------
+def method_table(plant: object = None, requirement: Requirement = REQUIREMENT,
+                 plant_label: str = "G(s) as printed") -> Table:
+    """Every design of :func:`coursekit.propeller_tuning_study.designs` with its step metrics."""
+
+    def num(v: float) -> str:
+        return "0" if abs(v) < 1e-9 else f"{v:.3g}"
+
+    rows = []
+    for d in designs(plant):
+        m = d.metrics()
+        text = d.controller + (f" ({d.note})" if d.note else "")
+        who = f"{d.where} ({'report' if d.by == 'teles2019' else 'course'})"
+        if m is None:
+            rows.append([d.method, who, text, "—", "—", "—", "—"])
+            continue
+        if not m.stable:
+            rows.append([d.method, who, text, "unstable", "—", "—", "no"])
+            continue
+        rows.append([d.method, who, text, num(m.overshoot_pct), num(m.settling_time),
+                     num(m.steady_state_error), "yes" if m.meets(requirement) else "no"])
+    return Table(["method", "section (by)", "controller", "OS %", "t_s (s)", "e_ss", "meets"], rows,
+                 caption=(f"Every method on {plant_label}; requirement: overshoot < "
+                          f"{requirement.max_overshoot_pct:g} %, settling (2 %) within "
+                          f"{requirement.max_settling_time:g} s; metrics as MATLAB measures them "
+                          "(against the final value)"))
+
+
+def robustness_table(requirement: Requirement = REQUIREMENT) -> Table:
+    """:func:`coursekit.propeller_tuning_study.robustness`: the course's designs on the identified plant."""
+    rows = [[c.method, c.design, f"{c.printed.overshoot_pct:.3g}", f"{c.printed.settling_time:.3g}",
+             f"{c.identified.overshoot_pct:.3g}", f"{c.identified.settling_time:.3g}", "yes" if c.meets else "no"]
+            for c in robustness(requirement)]
+    return Table(["method", "design", "OS % printed", "t_s printed", "OS % identified",
+                  "t_s identified", "meets"], rows,
+                 caption="The course's controllers, designed for G(s) as printed, on the identified plant")
+
+
+def damping_variants_table() -> Table:
+    """:func:`coursekit.propeller_tuning_study.damping_variants`: one plant, four damping coefficients."""
+    b0, a0, variants = damping_variants()
+    rows = [[v.where, f"{v.a1:.4g}", f"{v.zeta:.4g}", f"{v.pole.real:.4g} ± j{abs(v.pole.imag):.4g}",
+             f"{v.open_loop.overshoot_pct:.3g}", f"{v.open_loop.settling_time:.3g}"] for v in variants]
+    return Table(["where", "a1 (1/s)", "zeta", "poles", "open-loop overshoot %", "settling time s"], rows,
+                 caption=f"One plant, four damping coefficients: b0 = {b0:g}, a0 = {a0:g} throughout")
+
+
+# --------------------------------------------------------------------------------------
+# figures
+# --------------------------------------------------------------------------------------
+def _pyplot() -> Any:
+    import matplotlib.pyplot as plt
+
+    logging.getLogger("matplotlib").setLevel(logging.ERROR)
+    return plt
+
+
+def step_figure(loops: Mapping[str, object], t_final: float = 8.0, requirement: Requirement | None = REQUIREMENT,
+                ylim: tuple[float, float] | None = None, ylabel: str = r"$\theta / \theta_{ref}$",
+                reference: float | None = 1.0) -> Any:
+    """Unit-step responses of LTI systems (closed loops by default), with the requirement's limits.
+
+    Each loop is drawn at 4001 times from 0 to ``t_final`` with
+    :func:`coursekit.propeller_tuning_study.step_samples`. ``requirement=None``
+    and ``reference=None`` leave out the limit lines and the reference line (for
+    open-loop or disturbance responses).
+    """
+    plt = _pyplot()
+    tf = validators.positive("t_final", t_final)
+    if not loops:
+        raise ValueError("loops must not be empty")
+    t = np.linspace(0.0, tf, 4001)
+    fig, ax = plt.subplots(figsize=(7.0, 3.6), layout="constrained")
+    for name, T in loops.items():
+        ax.plot(t, step_samples(as_lti(name, T), t), label=name)
+    if reference is not None:
+        ax.axhline(reference, color="k", lw=0.8)
+    if requirement is not None:
+        ax.axhline(1.0 + requirement.max_overshoot_pct / 100.0, color="tab:red", ls=":", lw=1,
+                   label=f"overshoot limit ({requirement.max_overshoot_pct:g} %)")
+        ax.axvline(requirement.max_settling_time, color="tab:red", ls="--", lw=1,
+                   label=f"settling deadline ({requirement.max_settling_time:g} s)")
+    ax.set_xlabel("time (s)")
+    ax.set_ylabel(ylabel)
+    if ylim is not None:
+        ax.set_ylim(*ylim)
+    ax.grid(alpha=0.3)
+    ax.legend(fontsize="small", loc="best")
+    return fig
+
+
+def bode_figure(systems: Mapping[str, object], w_min: float = 0.1, w_max: float = 100.0) -> Any:
+    """Bode magnitude (dB) and phase (degrees) of loop transfer functions, with 0 dB and -180 deg lines."""
+    plt = _pyplot()
+    lo, hi = validators.positive("w_min", w_min), validators.positive("w_max", w_max)
+    if not lo < hi:
+        raise ValueError(f"w_min must be below w_max, got {lo} and {hi}")
+    if not systems:
+        raise ValueError("systems must not be empty")
+    w = np.logspace(math.log10(lo), math.log10(hi), 2000)
+    fig, (ax_m, ax_p) = plt.subplots(2, 1, figsize=(7.0, 5.0), sharex=True, layout="constrained")
+    for name, L in systems.items():
+        resp = np.squeeze(as_siso_tf(name, L)(1j * w))
+        ax_m.semilogx(w, 20 * np.log10(np.abs(resp)), label=name)
+        ax_p.semilogx(w, np.degrees(np.unwrap(np.angle(resp))), label=name)
+    ax_m.axhline(0.0, color="k", lw=0.8)
+    ax_p.axhline(-180.0, color="k", lw=0.8)
+    ax_m.set_ylabel("magnitude (dB)")
+    ax_p.set_ylabel("phase (deg)")
+    ax_p.set_xlabel(r"$\omega$ (rad/s)")
+    for ax in (ax_m, ax_p):
+        ax.grid(alpha=0.3, which="both")
+    ax_m.legend(fontsize="small")
+    return fig
+
+
+def proportional_sweep_figure(plant: object, gains: Sequence[float] | np.ndarray,
+                              report_gain: float | None = None, report_period: float | None = None) -> Any:
+    """Damping ratio and oscillation period of the proportional loop against the gain."""
+    plt = _pyplot()
+    ks = np.asarray(gains, dtype=float).reshape(-1)
+    if ks.size < 2:
+        raise ValueError("gains must have at least two values")
+    vals = np.array([proportional_loop(plant, float(k)) for k in ks])
+    fig, (ax_z, ax_p) = plt.subplots(1, 2, figsize=(8.0, 3.2), layout="constrained")
+    ax_z.plot(ks, vals[:, 0])
+    ax_z.axhline(0.0, color="k", lw=0.8)
+    ax_z.set_xlabel("proportional gain K")
+    ax_z.set_ylabel(r"closed-loop damping ratio $\zeta$")
+    ax_p.plot(ks, vals[:, 1])
+    ax_p.set_xlabel("proportional gain K")
+    ax_p.set_ylabel("oscillation period (s)")
+    if report_gain is not None:
+        for ax in (ax_z, ax_p):
+            ax.axvline(report_gain, color="tab:red", ls="--", lw=1, label=f"report's $K_{{cr}}$ = {report_gain:g}")
+    if report_period is not None:
+        ax_p.axhline(report_period, color="tab:purple", ls=":", lw=1, label=f"report's $P_{{cr}}$ = {report_period:g} s")
+    for ax in (ax_z, ax_p):
+        ax.grid(alpha=0.3)
+        ax.legend(fontsize="small")
+    ax_z.set_ylim(bottom=0.0)
+    ax_p.set_ylim(bottom=0.0)
+    return fig
