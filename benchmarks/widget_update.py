@@ -28,8 +28,9 @@ import warnings
 import control
 import numpy as np
 
-from coursekit import explorer
+from coursekit.design import explorer, specs
 from coursekit.design import rootlocus as rl
+from coursekit.plants import ROBOT
 
 REPEATS = 60
 BUDGET_MS = 16.0  # one frame at 60 Hz
@@ -43,7 +44,7 @@ def baseline(G: control.TransferFunction, gains: np.ndarray, t: np.ndarray) -> d
     C = rl.pid_from_zeros(ARGS["pd_zero"], ARGS["pi_zero"], 1.0)
     L = C * G
     locus = control.root_locus_map(L, gains).loci
-    pole = complex(explorer.specs.design_pole(ARGS["overshoot_pct"], ARGS["settling_time"]))
+    pole = complex(specs.design_pole(ARGS["overshoot_pct"], ARGS["settling_time"]))
     deficiency = rl.angle_deficiency(L, pole, rl.rule_sign(L))
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")
@@ -65,7 +66,7 @@ def median_ms(fn, repeats: int = REPEATS) -> float:
 
 
 def main() -> int:
-    G = explorer.plant_choices()[explorer.PLANT_NAMES[0]]
+    G = ROBOT.transfer_function("published")
     state = explorer.update(G, **ARGS)
     gains, t = state.locus_gains, state.t
     ref = baseline(G, gains, t)

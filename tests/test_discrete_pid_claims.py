@@ -1,4 +1,4 @@
-"""The claims of chapter 6 (coursekit.claimsets.discrete_pid).
+"""The claims of chapter 6 (coursekit.claimsets.discrete_pid and coursekit.claimsets.discrete_loop).
 
 Every claim's computed verdict must be the asserted one; the printed equations
 are checked here a second way, by a SymPy derivation written independently of
@@ -7,26 +7,41 @@ coursekit.design.discretization; and the numbers the notes state in words are re
 
 from __future__ import annotations
 
-from coursekit.plants import PROPELLER  # noqa: E402
 import math
 
 import numpy as np
 import pytest
 import sympy as sp
 
-from coursekit import studies as S
-from coursekit.claims import CAUSES, Registry, default_registry
-from coursekit.claimsets import discrete_pid
+from coursekit.claims import CAUSES, Registry
+from coursekit.claimsets import discrete_loop, discrete_pid
+from coursekit.claimsets.registry import default_registry
 from coursekit.design.discretization import THESIS_EQ102
 from coursekit.design.pid import pid_coefficients
+from coursekit.plants import PROPELLER, ROBOT
+from coursekit.studies.discrete_pid import (
+    PROPELLER_PID,
+    THESIS_PID,
+    appendix_ix_loop,
+    continuous_loop,
+    thesis_design_unrounded,
+    twip_thesis_loop,
+)
+from coursekit.studies.firmware import FIRMWARE
+from coursekit.studies.sample_time import rule_of_thumb_sample_time, small_sample_time_limit, stability_limit
+from coursekit.views.audit import audit_table
 
 PREFIXES = tuple(f"twip.eq{n}" for n in range(90, 103)) + (
     "twip.s54", "twip.fig43", "twip.fig44", "twip.fig45", "twip.fig46", "prop.s36.discrete")
 
 
+def _chapter_claims() -> list:
+    return discrete_pid.claims() + discrete_loop.claims()
+
+
 @pytest.fixture(scope="module")
 def results():
-    return {r.claim.id: r for r in Registry(discrete_pid.claims()).evaluate()}
+    return {r.claim.id: r for r in Registry(_chapter_claims()).evaluate()}
 
 
 def test_every_computed_verdict_agrees_with_the_asserted_one(results) -> None:
@@ -49,8 +64,8 @@ def test_expected_ids_are_there(results) -> None:
 def test_registered_in_the_default_registry() -> None:
     reg = default_registry()
     ids = {c.id for c in reg.select(prefix=PREFIXES)}
-    assert ids == {c.id for c in discrete_pid.claims()}
-    assert reg.table(prefix=PREFIXES).all_agree
+    assert ids == {c.id for c in _chapter_claims()}
+    assert audit_table(prefix=PREFIXES, registry=reg).all_agree
 
 
 def test_where_labels_are_the_sources_own(results) -> None:
@@ -132,30 +147,30 @@ def test_eq102_by_hand_and_why_the_last_digits_differ() -> None:
     assert round(by_hand[0], 2) != THESIS_EQ102["a"] and round(by_hand[2], 2) != THESIS_EQ102["c"]
     assert round(by_hand[1], 1) == THESIS_EQ102["b"]
     # the printed c = 358.49 needs K_d = c T in [1.792425, 1.792475): the unrounded design gain
-    K = S.thesis_design_unrounded().gain
+    K = thesis_design_unrounded().gain
     assert 358.485 * T <= K < 358.495 * T
-    unrounded = pid_coefficients(*S.thesis_design_unrounded().gains, T)
+    unrounded = pid_coefficients(*thesis_design_unrounded().gains, T)
     assert [round(unrounded[0], 2), round(unrounded[1], 1), round(unrounded[2], 2)] == [
         THESIS_EQ102["a"], THESIS_EQ102["b"], THESIS_EQ102["c"]]
 
 
 # ---------------------------------------------------------------- numbers stated in the notes
 def test_numbers_in_the_notes(results) -> None:
-    pub = S.twip_thesis_loop("published")
+    pub = twip_thesis_loop("published")
     assert 0.8401 * 1.7924 == pytest.approx(1.506, abs=5e-4)
-    assert S.small_sample_time_limit(pub.plant, S.THESIS_PID).fast_pole == pytest.approx(1.506, abs=5e-4)
-    G = S._twip_plant("corrected")
-    assert -float(G.num[0][0][0]) * S.THESIS_PID[2] < 1  # "0.3869 K_d < 1"
-    cor = S.continuous_loop(G, S.THESIS_PID)
+    assert small_sample_time_limit(pub.plant, THESIS_PID).fast_pole == pytest.approx(1.506, abs=5e-4)
+    G = ROBOT.transfer_function("corrected")
+    assert -float(G.num[0][0][0]) * THESIS_PID[2] < 1  # "0.3869 K_d < 1"
+    cor = continuous_loop(G, THESIS_PID)
     assert np.max(cor.poles.real) == pytest.approx(19.4, abs=0.5)  # "near +19 rad/s"
-    app = S.appendix_ix_loop()
+    app = appendix_ix_loop()
     assert app.final_value == pytest.approx(0.0087, abs=5e-5)
     assert app.y[0] == pytest.approx(2.9, abs=0.01)  # "jumps at once to about 2.9"
-    assert S.stability_limit(PROPELLER.transfer_function("printed"), S.PROPELLER_PID, t_min=1e-4,
+    assert stability_limit(PROPELLER.transfer_function("printed"), PROPELLER_PID, t_min=1e-4,
                              t_max=1.0).limit == pytest.approx(0.32, abs=0.005)
     assert results["twip.s54.firmware_coefficients"].recomputed == pytest.approx([14.5, -15.5, 2.0])
-    assert S.rule_of_thumb_sample_time(0.5) == pytest.approx(0.0333, abs=5e-5)  # "33 ms"
-    assert S.FIRMWARE.angle_ramp_step == 0.05 and S.FIRMWARE.angle_ramp_limit == 5.0
+    assert rule_of_thumb_sample_time(0.5) == pytest.approx(0.0333, abs=5e-5)  # "33 ms"
+    assert FIRMWARE.angle_ramp_step == 0.05 and FIRMWARE.angle_ramp_limit == 5.0
     assert results["twip.s54.rule_of_thumb"].recomputed == pytest.approx(100.0)
     assert results["twip.s54.zoh_stable.published"].recomputed == pytest.approx(1.628, abs=5e-4)
     assert math.isinf(results["twip.s54.requirements.settling.published"].recomputed)
@@ -165,5 +180,5 @@ def test_propeller_claim_values(results) -> None:
     assert results["prop.s36.discrete.overshoot"].recomputed == pytest.approx(3.464, abs=1e-3)
     assert results["prop.s36.discrete.settling"].recomputed == pytest.approx(3.716, abs=1e-3)
     assert results["prop.s36.discrete.stable"].recomputed < 1.0
-    cont = S.continuous_loop(PROPELLER.transfer_function("printed"), S.PROPELLER_PID, t_final=30.0, n_points=30001)
+    cont = continuous_loop(PROPELLER.transfer_function("printed"), PROPELLER_PID, t_final=30.0, n_points=30001)
     assert cont.metrics.settling_time > 4.0  # "the continuous loop ... take[s] longer than 4 s"

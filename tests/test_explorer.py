@@ -1,4 +1,4 @@
-"""coursekit.explorer: every slider position gives a valid state; the numbers match python-control and coursekit.metrics."""
+"""coursekit.design.explorer: every slider position gives a valid state; the numbers match python-control and coursekit.metrics."""
 
 from __future__ import annotations
 
@@ -8,17 +8,25 @@ import control
 import numpy as np
 import pytest
 
-from coursekit import explorer, metrics
-from coursekit.claimsets.registry import default_registry
+from coursekit import metrics
+from coursekit.sources import cintra2021 as cintra
+from coursekit.design import explorer, specs
 from coursekit.design import rootlocus as rl
-from coursekit.explorer import PLANT_NAMES
+from coursekit.design.explorer_locus import in_region, requirement_region
+from coursekit.plants import PROPELLER as PROPELLER_PLANT
+from coursekit.plants import ROBOT
+from coursekit.numerics import siso_polynomials
 
-TWIP, TWIP_CORRECTED, PROPELLER = PLANT_NAMES
+TWIP, TWIP_CORRECTED, PROPELLER = ROBOT.linear("published"), ROBOT.linear("corrected"), \
+    PROPELLER_PLANT.linear("printed")
+MODELS = (TWIP, TWIP_CORRECTED, PROPELLER)
+IDS = [m.label for m in MODELS]
 
 
 @pytest.fixture(scope="module")
 def plants():
-    return explorer.plant_choices()
+    """Each explorer model's transfer function, by model."""
+    return {m: m.tf for m in MODELS}
 
 
 def _close_as_sets(a: np.ndarray, b: np.ndarray, tol: float) -> bool:
@@ -36,27 +44,43 @@ def _close_as_sets(a: np.ndarray, b: np.ndarray, tol: float) -> bool:
 # ------------------------------------------------------------------ plants and ranges
 
 
-def test_plant_choices(plants):
-    assert list(plants) == list(PLANT_NAMES)
+def test_models_are_the_plants_explorer_models(plants):
+    assert explorer.models()[:3] == list(MODELS)
+    assert [m.label for m in MODELS] == ["cintra2021 Eq. (64) (published)", "cintra2021 corrected",
+                                         "teles2019 G(s) as printed"]
     for G in plants.values():
         assert G.issiso()
-    assert np.allclose(plants[TWIP].num[0][0], [-0.84006398, 0.0], atol=1e-6)
-    assert np.allclose(plants[PROPELLER].den[0][0], [1.0, 0.632, 9.998])
+    assert np.allclose(siso_polynomials(plants[TWIP])[0], [-0.84006398, 0.0], atol=1e-6)
+    assert np.allclose(siso_polynomials(plants[PROPELLER])[1], [1.0, 0.632, 9.998])
+
+
+def test_defaults_follow_the_model_preset():
+    for m in MODELS:
+        d = explorer.default_ranges(m)
+        p = m.preset
+        assert d.model is m and d.model.label == m.label and d.source == p.source
+        assert d.t_final == p.t_final
+        assert (d.overshoot_pct.min, d.overshoot_pct.max, d.overshoot_pct.step) == p.overshoot_range
+        assert (d.settling_time.min, d.settling_time.max, d.settling_time.step) == p.settling_range
+        assert (d.overshoot_pct.value, d.settling_time.value) == (p.overshoot_pct, p.settling_time)
+        if p.start is not None:
+            assert [d.pd_zero.value, d.pi_zero.value, d.gain.value] == [
+                round(p.start[k], 4) for k in ("pd_zero", "pi_zero", "gain")]
+        assert explorer.default_ranges(m) is d  # built once per model
 
 
 def test_defaults_start_at_the_thesis_design():
-    claims = default_registry()
     d = explorer.default_ranges(TWIP)
-    assert d.pd_zero.value == claims.get("twip.eq74").published
-    assert d.pi_zero.value == pytest.approx(0.1)
-    assert d.gain.value == claims.get("twip.eq82").published
+    assert d.pd_zero.value == cintra.EQ74_PD_ZERO.value
+    assert d.pi_zero.value == cintra.EQ80_PI_ZERO.value
+    assert d.gain.value == cintra.EQ82_PID_GAIN.value
     assert d.overshoot_pct.value == 10.0 and d.settling_time.value == 0.5
 
 
-@pytest.mark.parametrize("name", PLANT_NAMES)
+@pytest.mark.parametrize("name", MODELS, ids=IDS)
 def test_default_ranges_contain_the_degenerate_positions(name, plants):
     d = explorer.default_ranges(name)
-    poles = np.roots(plants[name].den[0][0])
+    poles = np.roots(siso_polynomials(plants[name])[1])
     for p in poles[np.abs(poles.imag) < 1e-12]:
         assert d.pd_zero.min <= -p.real <= d.pd_zero.max  # a PD zero on a real plant pole
     assert d.pd_zero.min <= 0.0 <= d.pd_zero.max
@@ -91,10 +115,9 @@ def test_thesis_procedure_reproduces_section_53(plants):
 
 
 def _grid(G: control.TransferFunction) -> list[dict[str, float]]:
-    poles = np.roots(G.den[0][0])
+    num, den = siso_polynomials(G)
+    poles = np.roots(den)
     real = [float(-p.real) for p in poles if abs(p.imag) < 1e-12]
-    num = np.trim_zeros(np.asarray(G.num[0][0], dtype=float), "f")
-    den = np.asarray(G.den[0][0], dtype=float)
     singular = [float(-den[0] / num[0])] if num.size == den.size else []
     zeros = [0.0, 5.3277, 8.0, -3.0, *real]  # 8.0: right under the design pole -8 +- j10.9
     gains = [0.0, 1e-9, 1.7924, 1e4, -2.0, *singular]
@@ -106,7 +129,7 @@ def _grid(G: control.TransferFunction) -> list[dict[str, float]]:
     return out
 
 
-@pytest.mark.parametrize("name", PLANT_NAMES)
+@pytest.mark.parametrize("name", MODELS, ids=IDS)
 def test_every_slider_position_gives_a_state(name, plants):
     G = plants[name]
     for kw in _grid(G):
@@ -131,7 +154,8 @@ def test_every_slider_position_gives_a_state(name, plants):
 def test_degenerate_positions_are_flagged(plants):
     G = plants[TWIP]
     base = {"overshoot_pct": 10.0, "settling_time": 0.5, "t_final": 2.0}
-    a = float(-G.den[0][0][-1])
+    num, den = siso_polynomials(G)
+    a = float(-den[-1])
     # a PD zero on the plant's unstable pole: the step response looks stable, the loop is not
     s = explorer.update(G, pd_zero=-math.sqrt(a), pi_zero=0.1, gain=1.0, **base)
     assert s.io_stable and not s.stable
@@ -145,7 +169,7 @@ def test_degenerate_positions_are_flagged(plants):
     s = explorer.update(G, pd_zero=5.3277, pi_zero=0.1, gain=0.0, **base)
     assert np.all(s.y == 0) and any("K = 0" in f for f in s.flags)
     # the gain where the leading coefficient vanishes: improper, no response
-    b = -float(G.num[0][0][0])
+    b = -float(num[0])
     s = explorer.update(G, pd_zero=5.3277, pi_zero=0.1, gain=1.0 / b, **base)
     assert np.all(np.isnan(s.y)) and any("improper" in f for f in s.flags)
     # an unstable loop (a gain below 1/b)
@@ -154,7 +178,7 @@ def test_degenerate_positions_are_flagged(plants):
 
 
 def test_design_pole_on_an_open_loop_pole_gives_nan_deficiency():
-    pole = complex(explorer.specs.design_pole(10.0, 0.5))
+    pole = complex(specs.design_pole(10.0, 0.5))
     G = control.tf([1.0], np.poly([pole, pole.conjugate()]).real)
     s = explorer.update(G, pd_zero=1.0, pi_zero=0.1, gain=1.0, overshoot_pct=10.0, settling_time=0.5)
     assert math.isnan(s.angle_deficiency_deg)
@@ -197,14 +221,18 @@ def test_bad_inputs_raise(plants):
         explorer.update(G, **{**kw, "overshoot_pct": 0.0})
     with pytest.raises(ValueError, match="pd_zero"):
         explorer.update(G, **{**kw, "pd_zero": math.inf})
-    with pytest.raises(ValueError, match="plant_name"):
-        explorer.default_ranges("no such plant")
+    with pytest.raises(ValueError, match="model"):
+        explorer.default_ranges("cintra2021 corrected")  # a name is not a model
+    with pytest.raises(ValueError, match="model"):
+        explorer.default_ranges(ROBOT.linear("sign-corrected"))  # a model without a preset
+    with pytest.raises(ValueError, match="model"):
+        explorer.state_for([TWIP])
 
 
 # ------------------------------------------------------------------ agreement with python-control
 
 
-@pytest.mark.parametrize("name", PLANT_NAMES)
+@pytest.mark.parametrize("name", MODELS, ids=IDS)
 @pytest.mark.parametrize("gain_sign", [1, -1])
 @pytest.mark.parametrize("zeros", [(5.3277, 0.1), (0.0, 0.1), (2.0, 2.0), (-3.0, 0.5)])
 def test_locus_equals_root_locus_map(name, gain_sign, zeros, plants):
@@ -217,9 +245,13 @@ def test_locus_equals_root_locus_map(name, gain_sign, zeros, plants):
     for mine, theirs in zip(s.locus, ref):
         assert _close_as_sets(mine, theirs, 1e-6)
     # and the loop is the controller times the plant, as python-control builds it
-    L = rl.pid_from_zeros(zeros[0], zeros[1], 1.0) * G
-    assert np.allclose(np.polymul(L.num[0][0], [1.0]), s.loop_num)
-    assert np.allclose(L.den[0][0], s.loop_den)
+    L_num, L_den = control.tfdata(rl.pid_from_zeros(zeros[0], zeros[1], 1.0) * G)
+    assert np.allclose(np.polymul(L_num[0][0], [1.0]), s.loop_num)
+    assert np.allclose(L_den[0][0], s.loop_den)
+    # a LinearModel gives the same state as its transfer function
+    same = explorer.update(name, pd_zero=zeros[0], pi_zero=zeros[1], gain=gain_sign * 1.5,
+                           overshoot_pct=10.0, settling_time=0.5, gain_sign=gain_sign)
+    assert np.array_equal(same.locus, s.locus, equal_nan=True) and np.array_equal(same.y, s.y)
 
 
 def test_closed_loop_poles_and_response_match_python_control(plants):
@@ -235,7 +267,7 @@ def test_closed_loop_poles_and_response_match_python_control(plants):
     assert s.final_value == pytest.approx(float(control.dcgain(T)), rel=1e-12)
 
 
-@pytest.mark.parametrize("name", PLANT_NAMES)
+@pytest.mark.parametrize("name", MODELS, ids=IDS)
 def test_step_response_matches_python_control(name, plants):
     s = explorer.state_for(name)
     T = control.tf(s.cl_num, s.cl_den)
@@ -243,7 +275,7 @@ def test_step_response_matches_python_control(name, plants):
     assert np.max(np.abs(s.y - y_ref)) < 1e-8 * max(1.0, np.max(np.abs(y_ref)))
 
 
-@pytest.mark.parametrize("name", PLANT_NAMES)
+@pytest.mark.parametrize("name", MODELS, ids=IDS)
 def test_metrics_equal_coursekit_metrics(name):
     s = explorer.state_for(name)
     m = metrics.step_metrics(s.t, s.y, 1.0)
@@ -254,24 +286,23 @@ def test_metrics_equal_coursekit_metrics(name):
     assert s.settling_time_final == metrics.settling_time(s.t, s.y, s.final_value)
 
 
-def test_thesis_loop_numbers_match_the_claims():
-    claims = default_registry()
+def test_thesis_loop_numbers_match_the_thesis():
     s = explorer.state_for(TWIP)
-    assert s.y[0] == pytest.approx(claims.get("twip.eq89").published, abs=1e-3)
+    assert s.y[0] == pytest.approx(cintra.EQ89_CLOSED_LOOP.value[0], abs=1e-3)
     assert s.overshoot_pct_measured == pytest.approx(197.7, abs=0.1)
     assert s.steady_state_error_exact == pytest.approx(0.9913, abs=1e-4)
     assert s.settling_time_final == pytest.approx(1.19, abs=0.01)
     assert s.angle_deficiency_deg == pytest.approx(0.34, abs=0.01)
-    assert s.rules_sign == -1 == rl.rule_sign(explorer.plant_choices()[TWIP])
+    assert s.rules_sign == -1 == rl.rule_sign(TWIP.tf)
     assert s.pid_gains == pytest.approx((9.7289, 0.9549, 1.7924), abs=1e-3)
 
 
 def test_requirement_region():
-    zeta, sigma = explorer.requirement_region(10.0, 0.5)
+    zeta, sigma = requirement_region(10.0, 0.5)
     assert sigma == pytest.approx(-8.0)
-    pd = explorer.specs.design_pole(10.0, 0.5)
-    inside = explorer.in_region(np.array([pd, pd.conjugate(), pd - 1.0, -20.0 + 0j]), zeta, sigma)
-    outside = explorer.in_region(np.array([pd + 0.5, pd + 2j, 1.0 + 0j, np.inf + 0j]), zeta, sigma)
+    pd = specs.design_pole(10.0, 0.5)
+    inside = in_region(np.array([pd, pd.conjugate(), pd - 1.0, -20.0 + 0j]), zeta, sigma)
+    outside = in_region(np.array([pd + 0.5, pd + 2j, 1.0 + 0j, np.inf + 0j]), zeta, sigma)
     assert inside.all() and not outside.any()
 
 
@@ -280,15 +311,16 @@ def test_requirement_region():
 
 def test_widget_events_call_update_and_never_raise(monkeypatch):
     pytest.importorskip("ipywidgets")
-    from coursekit import widgets
+    from coursekit.views import explorer_live as live
 
     calls = []
 
     def spy(plant, **kw):
         calls.append(kw)
+        assert plant is TWIP  # the model itself, not a name or a copy
         return explorer.update(plant, **kw)
 
-    box = widgets.root_locus_explorer(TWIP, update=spy)
+    box = live.root_locus_explorer(TWIP, update=spy)
     sliders, message = box._coursekit_sliders, box._coursekit_message
     assert set(sliders) == {"pd_zero", "pi_zero", "gain", "overshoot_pct", "settling_time"}
     n = len(calls)
@@ -300,7 +332,7 @@ def test_widget_events_call_update_and_never_raise(monkeypatch):
     assert len(calls) == n + 6
     assert calls[-1]["gain"] == pytest.approx(1.19)
     assert "could not update" not in message.value and "UNSTABLE" in message.value
-
+    _assert_figure_shows(box, explorer.update(TWIP, **calls[-1]))
 
     # an update function that fails: the message shows it, the slider event does not raise
     fail = {"on": False}
@@ -310,7 +342,7 @@ def test_widget_events_call_update_and_never_raise(monkeypatch):
             raise RuntimeError("boom")
         return explorer.update(plant, **kw)
 
-    box4 = widgets.root_locus_explorer(TWIP, update=flaky)
+    box4 = live.root_locus_explorer(TWIP, update=flaky)
     fail["on"] = True
     box4._coursekit_sliders["gain"].value = 2.0
     assert "could not update" in box4._coursekit_message.value
@@ -319,33 +351,64 @@ def test_widget_events_call_update_and_never_raise(monkeypatch):
 
 def test_widget_toggle_and_reset():
     pytest.importorskip("ipywidgets")
-    from coursekit import widgets
+    from coursekit.views import explorer_live as live
 
-    box = widgets.root_locus_explorer(TWIP)
+    box = live.root_locus_explorer(TWIP)
     toggle, reset = box.children[1].children
-    toggle.value = "corrected"  # the thesis's controller on the corrected plant
+    # the toggle is built from the robot's explorer models, labelled by their versions
+    assert toggle.options == (("published", TWIP), ("corrected", TWIP_CORRECTED))
+    assert toggle.value is TWIP
+    _assert_figure_shows(box, explorer.state_for(TWIP))
+    toggle.label = "corrected"  # the thesis's controller on the corrected plant
+    assert box._coursekit_model() is TWIP_CORRECTED
     assert "UNSTABLE" in box._coursekit_message.value
+    _assert_figure_shows(box, explorer.update(TWIP_CORRECTED, **explorer.default_ranges(TWIP).values()))
     reset.click()
     d = explorer.default_ranges(TWIP_CORRECTED)
     assert box._coursekit_sliders["pd_zero"].value == pytest.approx(d.pd_zero.value)
     assert "UNSTABLE" not in box._coursekit_message.value
-    prop = widgets.root_locus_explorer(PROPELLER)
+    _assert_figure_shows(box, explorer.state_for(TWIP_CORRECTED))
+    prop = live.root_locus_explorer(PROPELLER)
     assert len(prop.children[1].children) == 1  # no robot-plant toggle on the propeller
+    _assert_figure_shows(prop, explorer.state_for(PROPELLER))
+
+
+def _assert_figure_shows(box, state) -> None:
+    """The live figure's artists hold ``state``'s data: locus branches, poles, zeros, step response."""
+    fig = box._coursekit_figure
+    a = fig.artists
+    for i, line in enumerate(a["branches"]):
+        x, y = line.get_data()
+        b = state.locus[:, i]
+        assert np.allclose(x, b.real, equal_nan=True) and np.allclose(y, b.imag, equal_nan=True)
+
+    def points(z):
+        z = np.asarray(z, dtype=complex)
+        z = z[np.isfinite(z)]
+        return np.column_stack([z.real, z.imag]) if z.size else np.empty((0, 2))
+
+    assert np.allclose(a["ol_poles"].get_offsets(), points(state.open_loop_poles))
+    assert np.allclose(a["ol_zeros"].get_offsets(), points(state.open_loop_zeros))
+    assert np.allclose(a["cl_poles"].get_offsets(), points(state.closed_loop_poles))
+    assert np.allclose(a["design"].get_offsets(), points([state.design_pole, state.design_pole.conjugate()]))
+    t, y = a["step"].get_data()
+    assert np.array_equal(t, state.t) and np.allclose(y, state.y, equal_nan=True)
+    assert a["suptitle"].get_text().startswith(box._coursekit_model().label + ":")
 
 
 def test_live_explorer_prints_a_note_without_a_jupyter_server(monkeypatch, capsys):
-    from coursekit import widgets
+    from coursekit.views import explorer_live as live
 
-    monkeypatch.delenv(widgets.LIVE_ENV, raising=False)
+    monkeypatch.delenv(live.LIVE_ENV, raising=False)
     monkeypatch.delenv("JPY_SESSION_NAME", raising=False)
-    assert widgets.live_explorer(TWIP) is None
+    assert live.live_explorer(TWIP) is None
     assert "needs a running Jupyter kernel" in capsys.readouterr().out
     monkeypatch.setenv("JPY_SESSION_NAME", "notebooks/05_root_locus_design.ipynb")
-    monkeypatch.setattr(widgets, "_parent_command", lambda: "python -m jupyter nbconvert --execute")
-    assert not widgets.live_kernel()  # nbconvert sets JPY_SESSION_NAME too, but has no frontend
-    monkeypatch.setattr(widgets, "_parent_command", lambda: "/usr/bin/python3 .venv/bin/jupyter-lab")
-    assert widgets.live_kernel()
-    monkeypatch.setenv(widgets.LIVE_ENV, "1")
-    assert widgets.live_kernel()
-    monkeypatch.setenv(widgets.LIVE_ENV, "0")
-    assert not widgets.live_kernel()
+    monkeypatch.setattr(live, "_parent_command", lambda: "python -m jupyter nbconvert --execute")
+    assert not live.live_kernel()  # nbconvert sets JPY_SESSION_NAME too, but has no frontend
+    monkeypatch.setattr(live, "_parent_command", lambda: "/usr/bin/python3 .venv/bin/jupyter-lab")
+    assert live.live_kernel()
+    monkeypatch.setenv(live.LIVE_ENV, "1")
+    assert live.live_kernel()
+    monkeypatch.setenv(live.LIVE_ENV, "0")
+    assert not live.live_kernel()

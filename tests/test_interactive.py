@@ -1,4 +1,4 @@
-"""coursekit.interactive (static plotly explorers) and coursekit.sphinx_offline's plotly.js shipping."""
+"""coursekit.views.explorer_static (static plotly explorers) and coursekit.sphinx_offline's plotly.js shipping."""
 
 from __future__ import annotations
 
@@ -10,16 +10,23 @@ from types import SimpleNamespace
 import numpy as np
 import pytest
 
-from coursekit import explorer, interactive, sphinx_offline
-from coursekit.explorer import PLANT_NAMES
+from coursekit import sphinx_offline
+from coursekit.design import explorer
+from coursekit.numerics import siso_polynomials
+from coursekit.plants import PROPELLER as PROPELLER_PLANT
+from coursekit.plants import ROBOT
+from coursekit.views import explorer_static as static
 
-TWIP, TWIP_CORRECTED, PROPELLER = PLANT_NAMES
+TWIP, TWIP_CORRECTED, PROPELLER = ROBOT.linear("published"), ROBOT.linear("corrected"), \
+    PROPELLER_PLANT.linear("printed")
+#: the four static explorers notebook 05 shows (their cells skip nbval's comparison)
 CASES = [(TWIP, "pd_zero"), (TWIP, "pi_zero"), (TWIP, "gain"), (PROPELLER, "pd_zero")]
+CASE_IDS = [f"{m.plant.key}-{m.version}-{vary}" for m, vary in CASES]
 
 
 @pytest.fixture(scope="module")
-def built() -> dict[tuple[str, str], interactive.StaticExplorer]:
-    return {case: interactive.static_explorer(*case) for case in CASES}
+def built() -> dict[tuple[object, str], static.StaticExplorer]:
+    return {case: static.static_explorer(*case) for case in CASES}
 
 
 def _payload(html: str, div_id: str) -> tuple[list, dict, list]:
@@ -37,7 +44,7 @@ def _payload(html: str, div_id: str) -> tuple[list, dict, list]:
 
 
 def _same(stored: object, direct: np.ndarray) -> None:
-    got = interactive.decode_array(stored)
+    got = static.decode_array(stored)
     want = np.asarray(direct, dtype=float)
     assert got.shape == want.shape
     both_nan = np.isnan(got) & ~(np.abs(want) <= np.finfo(np.float32).max)  # inf, nan, or beyond float32
@@ -46,25 +53,26 @@ def _same(stored: object, direct: np.ndarray) -> None:
     assert ok.all(), f"{(~ok).sum()} values differ, e.g. {got[~ok][:3]} vs {want[~ok][:3]}"
 
 
-@pytest.mark.parametrize("case", CASES)
+@pytest.mark.parametrize("case", CASES, ids=CASE_IDS)
 def test_every_frame_equals_a_direct_update(case, built):
     """Decode the HTML the book embeds and compare each frame with explorer.update."""
     se = built[case]
+    assert se.model is case[0]
     html = se.to_html()
     data, layout, frames = _payload(html, se.div_id)
     assert len(frames) == len(se.values) == len(layout["sliders"][0]["steps"])
-    plant = explorer.plant_choices()[se.plant_name]
-    varying = interactive._VARYING[se.vary]
+    plant = se.model.tf  # the direct update on the transfer function itself
+    varying = static._VARYING[se.vary]
     for i, frame in enumerate(frames):
         state = explorer.update(plant, **se.update_kwargs(i))
-        locus = interactive._branches(state.locus)
+        locus = static._branches(state.locus)
         expected = {
             "locus": (locus.real, locus.imag),
             "open-loop zeros": (state.open_loop_zeros.real, state.open_loop_zeros.imag),
             "closed-loop poles": (state.closed_loop_poles.real, state.closed_loop_poles.imag),
             "step response": (state.t, state.y),
         }
-        assert frame["traces"] == [interactive.TRACES.index(t) for t in varying]
+        assert frame["traces"] == [static.TRACES.index(t) for t in varying]
         for trace, name in zip(frame["data"], varying):
             _same(trace["x"], expected[name][0])
             _same(trace["y"], expected[name][1])
@@ -74,7 +82,7 @@ def test_every_frame_equals_a_direct_update(case, built):
     # the figure's initial data is the active step's
     active = layout["sliders"][0]["active"]
     state = explorer.update(plant, **se.update_kwargs(active))
-    _same(data[interactive.TRACES.index("step response")]["y"], state.y)
+    _same(data[static.TRACES.index("step response")]["y"], state.y)
     assert layout["title"]["text"] == frames[active]["layout"]["title"]["text"]
 
 
@@ -89,13 +97,13 @@ def test_start_values_and_degenerate_steps(built):
     se = built[(TWIP, "pd_zero")]
     assert se.values[se.active] == pytest.approx(5.3277)
     assert 0.0 in se.values  # the zero cancels the PI pole
-    a = -float(explorer.plant_choices()[TWIP].den[0][0][-1])
+    a = -float(siso_polynomials(TWIP.tf)[1][-1])
     assert any(abs(v - round(np.sqrt(a), 4)) < 1e-9 for v in se.values)  # on the stable plant pole
     g = built[(TWIP, "gain")]
     assert 0.0 in g.values and g.values[g.active] == pytest.approx(1.7924)
 
 
-@pytest.mark.parametrize("case", CASES)
+@pytest.mark.parametrize("case", CASES, ids=CASE_IDS)
 def test_html_is_offline_deterministic_and_small(case, built):
     se = built[case]
     html = se.to_html()
@@ -104,12 +112,12 @@ def test_html_is_offline_deterministic_and_small(case, built):
     assert "application/vnd.plotly" not in html
     assert f'id="{se.div_id}"' in html and 'class="plotly-graph-div"' in html
     assert sphinx_offline.page_has_plotly_figure(html)
-    assert interactive.static_explorer(*case).to_html() == html  # same bytes every run
+    assert static.static_explorer(*case).to_html() == html  # same bytes every run
     assert len(html) < 600_000
 
 
 def test_display_object_is_html_not_the_plotly_mime_type():
-    obj = interactive.static_explorer_html(TWIP, "gain")
+    obj = static.static_explorer_html(TWIP, "gain")
     bundle = obj._repr_html_()
     assert bundle.lstrip().startswith("<div")
     assert not hasattr(obj, "_repr_mimebundle_") or "application/vnd.plotly.v1+json" not in (
@@ -118,26 +126,57 @@ def test_display_object_is_html_not_the_plotly_mime_type():
 
 def test_quantize_and_decode_round_trip():
     x = np.array([0.0, 1.23456789, -9.87654321e5, 3e-7, np.inf, -np.inf, np.nan])
-    q = interactive.quantize(x)
+    q = static.quantize(x)
     assert q.dtype == np.float32
     assert np.allclose(q[:4], [0.0, 1.23457, -9.87654e5, 3e-7], rtol=1e-6)
     assert np.isnan(q[4:]).all()
-    back = interactive.decode_array(interactive.typed_array(x))
+    back = static.decode_array(static.typed_array(x))
     assert np.allclose(back[:4], q[:4]) and np.isnan(back[4:]).all()
 
 
-def test_validated_figure_builds():
-    fig = interactive.static_explorer(PROPELLER, "gain").as_figure()
-    assert len(fig.data) == len(interactive.TRACES) and len(fig.frames) > 2
+def test_validated_figure_draws_the_active_state():
+    """The validated figure: its traces hold the active step's state, its axes show what matters."""
+    se = static.static_explorer(PROPELLER, "gain")
+    fig = se.as_figure()
+    assert len(fig.data) == len(static.TRACES) and len(fig.frames) == len(se.values)
+    idx = {name: i for i, name in enumerate(static.TRACES)}
+    state = explorer.update(PROPELLER.tf, **se.update_kwargs(se.active))
+    assert state.gain == pytest.approx(PROPELLER.preset.start["gain"])
+    _same(fig.data[idx["step response"]].x, state.t)
+    _same(fig.data[idx["step response"]].y, state.y)
+    for name, points in (("open-loop poles", state.open_loop_poles),
+                         ("open-loop zeros", state.open_loop_zeros),
+                         ("closed-loop poles", state.closed_loop_poles),
+                         ("design pole", [state.design_pole, state.design_pole.conjugate()])):
+        pts = np.asarray(points, dtype=complex)
+        _same(fig.data[idx[name]].x, pts.real)
+        _same(fig.data[idx[name]].y, pts.imag)
+    # the requirement region starts at sigma_max = -4/Ts and opens at the damping-ratio angle
+    rx = np.asarray(fig.data[idx["region"]].x, dtype=float)
+    ry = np.asarray(fig.data[idx["region"]].y, dtype=float)
+    assert rx[0] == pytest.approx(-4.0 / PROPELLER.preset.settling_time, rel=1e-5)
+    assert abs(ry[2] / rx[2]) == pytest.approx(np.tan(np.arccos(state.zeta_min)), rel=1e-5)
+    # the locus axes contain every open-loop pole and zero and the design pole of every frame;
+    # the response axis every stable frame's response
+    xr, yr, sr = fig.layout.xaxis.range, fig.layout.yaxis.range, fig.layout.yaxis2.range
+    states = [explorer.update(PROPELLER.tf, **se.update_kwargs(i)) for i in range(len(se.values))]
+    pts = np.concatenate([np.r_[s.open_loop_poles, s.open_loop_zeros, s.design_pole] for s in states])
+    assert xr[0] <= pts.real.min() and pts.real.max() <= xr[1]
+    assert yr[0] <= pts.imag.min() and pts.imag.max() <= yr[1]
+    ys = np.concatenate([s.y for s in states if s.io_stable])
+    assert sr[0] <= min(ys.min(), 0.0) and max(ys.max(), 1.0) <= sr[1]
+    assert tuple(fig.layout.xaxis2.range) == (0.0, PROPELLER.preset.t_final)
 
 
 def test_bad_arguments():
     with pytest.raises(ValueError, match="vary"):
-        interactive.static_explorer(TWIP, "k")
-    with pytest.raises(ValueError, match="plant_name"):
-        interactive.static_explorer("plant")
+        static.static_explorer(TWIP, "k")
+    with pytest.raises(ValueError, match="model"):
+        static.static_explorer("teles2019 G(s) as printed")  # a name is not a model
+    with pytest.raises(ValueError, match="model"):
+        static.static_explorer(PROPELLER_PLANT.linear("identified"))  # no explorer preset
     with pytest.raises(ValueError, match="values"):
-        interactive.static_explorer(TWIP, "gain", values=[1.0])
+        static.static_explorer(TWIP, "gain", values=[1.0])
 
 
 # ------------------------------------------------------------------ the Sphinx extension
@@ -158,7 +197,7 @@ def test_plotly_js_only_on_pages_with_a_figure(tmp_path):
     bundle = tmp_path / "plotly-basic.min.js"
     bundle.write_text("/** plotly.js (basic - minified) v4.1.1 */")
     app = _app(bundle)
-    figure_html = interactive.static_explorer(TWIP, "gain").to_html()
+    figure_html = static.static_explorer(TWIP, "gain").to_html()
     pages = {
         "with": _context("<p>text</p>" + figure_html),
         "without": _context("<p>no figure</p>"),

@@ -20,11 +20,13 @@ import pytest
 
 import coursekit
 from coursekit.params import (
+    TELES2019_PRINTED_PLANT,
     PropellerPendulumParams,
     TwoWheeledPendulumParams,
     describe,
     validate_positive,
 )
+from coursekit.sources import cintra2021, teles2019
 
 # The measured fields, in declaration order, typed in (not read from the class)
 # so that adding or dropping a field makes these tests fail and the grids below
@@ -273,6 +275,43 @@ def test_validate_positive_directly() -> None:
         validate_positive("spam", -1)
     with pytest.raises(ValueError, match="spam"):
         validate_positive("spam", False)
+
+
+# --------------------------------------------------------------------------
+# The defaults are the published numbers of coursekit.sources (typed once, there)
+# --------------------------------------------------------------------------
+
+#: field -> the sources constant its default and its label come from
+TWIP_SOURCES = {"g": cintra2021.TABLE3_GRAVITY, "m_p": cintra2021.TABLE3_CHASSIS_MASS,
+                "R": cintra2021.TABLE3_WHEEL_RADIUS, "m_r": cintra2021.TABLE3_WHEEL_MASS,
+                "H": cintra2021.TABLE3_CHASSIS_HEIGHT, "L": cintra2021.TABLE3_CHASSIS_WIDTH,
+                "l": cintra2021.TABLE3_AXLE_TO_COM}
+PROP_SOURCES = {"m": teles2019.SECTION_3_1_MASS, "L": teles2019.SECTION_3_1_ARM_LENGTH,
+                "g": teles2019.SECTION_3_1_GRAVITY, "omega_n": teles2019.SECTION_3_1_NATURAL_FREQUENCY,
+                "zeta": teles2019.SECTION_3_1_DAMPING_RATIO, "K": teles2019.SECTION_3_1_TORQUE_CONSTANT}
+
+
+@pytest.mark.parametrize("cls, table, sources", [
+    (TwoWheeledPendulumParams, TABLE3, TWIP_SOURCES),
+    (PropellerPendulumParams, SECTION31, PROP_SOURCES),
+])
+def test_defaults_and_labels_are_read_from_the_sources(cls, table, sources) -> None:
+    assert set(sources) == {f.name for f in dataclasses.fields(cls) if f.metadata.get("unit")}
+    p = cls()
+    for f in dataclasses.fields(cls):
+        if f.name not in sources:
+            continue
+        published = sources[f.name]
+        assert getattr(p, f.name) == published.value == table[f.name]   # bit-identical
+        assert f.metadata["where"] == published.where
+        assert type(getattr(p, f.name)) is float
+
+
+def test_printed_propeller_plant_is_section_3_1s() -> None:
+    P = TELES2019_PRINTED_PLANT
+    assert (P.b0, P.a1, P.a0) == teles2019.SECTION_3_1_PLANT.value == (1.3088, 0.632, 9.998)
+    assert P.where == teles2019.SECTION_3_1_PLANT.where == "Section 3.1"
+    assert P.a0 == teles2019.EQ9_POLYNOMIAL.value[1]   # the 9.998 of Eq. (9), printed once
 
 
 # --------------------------------------------------------------------------

@@ -1,4 +1,4 @@
-"""The audit claims of the propeller chapters (claimsets.propeller).
+"""The audit claims of the propeller chapters (claimsets.propeller_model, propeller_tuning, propeller_results).
 
 Every computed verdict must be the one the book asserts; the claims that differ
 are listed here by hand, so that a change in a recomputation that flips a
@@ -12,9 +12,11 @@ import re
 import pytest
 
 from coursekit.claims import CAUSES
-from coursekit.claimsets import all_claims, parameters, propeller
+from coursekit.claimsets import MODULES, all_claims, parameters, propeller_model, propeller_results, propeller_tuning
 
-CLAIMS = propeller.claims()
+#: Sections 3.1-3.2, 3.3-3.10 and 4.1-4.5, in book order.
+PROPELLER_MODULES = (propeller_model, propeller_tuning, propeller_results)
+CLAIMS = [c for module in PROPELLER_MODULES for c in module.claims()]
 RESULTS = {c.id: c.evaluate() for c in CLAIMS}
 
 EXPECTED_DIFFERS = {
@@ -58,6 +60,14 @@ def test_ids_are_unique_prefixed_and_not_in_the_parameter_claims() -> None:
     everything = [c.id for c in all_claims()]
     assert len(everything) == len(set(everything))
     assert set(ids) <= set(everything)
+
+
+def test_the_modules_follow_each_other_in_book_order() -> None:
+    i = MODULES.index(propeller_model)
+    assert MODULES[i:i + 3] == PROPELLER_MODULES
+    assert [c.id for c in propeller_model.claims()][:2] == ["prop.eq1", "prop.eq2"]
+    assert propeller_tuning.claims()[0].id == "prop.s33.table2"
+    assert {c.where for c in propeller_results.claims()} == {f"Section 4.{n}" for n in range(1, 6)}
 
 
 def test_every_claim_is_teles2019_with_a_printed_label() -> None:

@@ -1,4 +1,4 @@
-"""The audit claims of the root-locus PID design (claimsets.rootlocus_design).
+"""The audit claims of the root-locus PID design (claimsets.rootlocus_design and rootlocus_results).
 
 The key numbers are recomputed here a third way: the plant from Table 3's
 literals and the hand formulas, the design with math.atan2 and polynomial
@@ -15,7 +15,7 @@ import numpy as np
 import pytest
 from scipy import signal
 
-from coursekit.claimsets import MODULES, rootlocus_design
+from coursekit.claimsets import MODULES, rootlocus_design, rootlocus_results
 
 TABLE3 = dict(g=9.807, m_p=0.850, R=0.040, m_r=0.116, H=0.160, L=0.075, l=0.045)
 CAUSES = {"arithmetic", "typo", "sign", "model", "method", "inconsistent-data"}
@@ -71,7 +71,7 @@ def closed_loop(b: float, a: float, kp: float, ki: float, kd: float) -> tuple[np
 
 @pytest.fixture(scope="module")
 def claims():
-    return rootlocus_design.claims()
+    return rootlocus_design.claims() + rootlocus_results.claims()
 
 
 @pytest.fixture(scope="module")
@@ -80,7 +80,16 @@ def results(claims):
 
 
 def test_registered():
-    assert rootlocus_design in MODULES
+    i = MODULES.index(rootlocus_design)
+    assert MODULES[i + 1] is rootlocus_results
+
+
+def test_split_by_topic():
+    """Eqs. (66)-(89) in rootlocus_design; requirements, scripts and the corrected plant after them."""
+    design_ids = [c.id for c in rootlocus_design.claims()]
+    assert design_ids[0] == "twip.eq66" and design_ids[-1] == "twip.eq89.stable"
+    assert all(re.match(r"twip\.eq(6[6-9]|7\d|8\d)\b", i) for i in design_ids)
+    assert [c.id for c in rootlocus_results.claims()][0] == "twip.s53.settling"
 
 
 def test_every_computed_verdict_agrees(results):
@@ -122,7 +131,7 @@ def test_everything_is_checkable(claims):
 def test_ids_do_not_collide_with_other_chapters(claims):
     mine = {c.id for c in claims}
     for module in MODULES:
-        if module is not rootlocus_design:
+        if module not in (rootlocus_design, rootlocus_results):
             assert not mine & {c.id for c in module.claims()}, module.__name__
 
 

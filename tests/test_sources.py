@@ -372,3 +372,40 @@ def test_scan_ignores_round_numbers_short_strings_and_allowed_values() -> None:
     assert scan_source(source, "views/figures/robot.py") == []
     hits = scan_source(source, "studies/robot.py")
     assert [(h.line, h.text) for h in hits] == [(6, "0.6")]
+
+
+# --------------------------------------------------------------------------- (d) what the scan cannot see
+def test_round_published_numbers_are_read_from_the_sources() -> None:
+    """The published values the scan hides (:data:`ROUND_NUMBERS`, small integers) come from the sources.
+
+    Each name below is where the package keeps such a number; it must equal the
+    constant bit for bit (a change of the constant must reach it).
+    """
+    import math as _math
+
+    from coursekit.claimsets import rootlocus_design
+    from coursekit.design import discretization, ziegler_nichols
+    from coursekit.plants import PROPELLER, ROBOT
+    from coursekit.sources import cintra2021 as c
+    from coursekit.sources import teles2019 as t
+
+    assert ROBOT.default_sample_time == c.SECTION_5_4_SAMPLE_TIME.value == 0.005
+    assert discretization.THESIS_SAMPLE_TIME == c.SECTION_5_4_SAMPLE_TIME.value
+    assert tuple(discretization.THESIS_EQ102.values()) == c.EQ102_COEFFICIENTS.value
+    assert tuple(discretization.THESIS_GAINS.values()) == c.EQS86_88_PID_GAINS.value
+    assert rootlocus_design.OVERSHOOT_PCT == c.SECTION_5_3_OVERSHOOT.value
+    assert rootlocus_design.SETTLING_TIME == c.SECTION_5_3_SETTLING_TIME.value
+    assert rootlocus_design.SS_ERROR_MAX == c.SECTION_5_3_STEADY_STATE_ERROR.value / 100 == 0.02
+    assert rootlocus_design.PI_ZERO == c.EQ80_PI_ZERO.value
+    assert rootlocus_design.PRINTED_GAINS == c.EQS86_88_PID_GAINS.value
+    start = ROBOT.explorer_preset("published")
+    assert (start.overshoot_pct, start.settling_time) == (c.SECTION_5_3_OVERSHOOT.value,
+                                                          c.SECTION_5_3_SETTLING_TIME.value)
+    assert start.start == {"pd_zero": c.EQ74_PD_ZERO.value, "pi_zero": c.EQ80_PI_ZERO.value,
+                           "gain": c.EQ82_PID_GAIN.value}
+    report = PROPELLER.explorer_preset("printed")
+    assert (report.overshoot_pct, report.settling_time) == (t.SECTION_4_1_OVERSHOOT.value,
+                                                            t.SECTION_4_1_SETTLING_TIME.value)
+    kp_p, kp_pi, kp_pid, ti_pi, ti_pid, td_pid = t.TABLE2_ZIEGLER_NICHOLS.value
+    assert ziegler_nichols.ZN_ULTIMATE_GAIN_TABLE == {
+        "P": (kp_p, _math.inf, 0.0), "PI": (kp_pi, ti_pi, 0.0), "PID": (kp_pid, ti_pid, td_pid)}

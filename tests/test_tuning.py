@@ -44,7 +44,7 @@ from coursekit.design.state_feedback import (  # noqa: E402
 )
 from coursekit.design.ziegler_nichols import ziegler_nichols  # noqa: E402
 from coursekit.plants import PROPELLER  # noqa: E402
-from coursekit.propeller_tuning_study import (  # noqa: E402
+from coursekit.studies.propeller_tuning import (  # noqa: E402
     REPORT_LEAD_LAG,
     REPORT_PP_PID,
     REPORT_STATE_GAIN,
@@ -468,7 +468,7 @@ def test_disturbance_loop_keeps_the_cancelled_poles() -> None:
 
 
 def test_damping_variants_against_the_second_order_formulas() -> None:
-    from coursekit.propeller_tuning_study import damping_variants
+    from coursekit.studies.propeller_tuning import damping_variants
 
     b0, a0, variants = damping_variants()
     assert (b0, a0) == (B0, A0)
@@ -484,7 +484,7 @@ def test_damping_variants_against_the_second_order_formulas() -> None:
 
 
 def test_robustness_rows_are_the_course_designs_on_the_identified_plant() -> None:
-    from coursekit.propeller_tuning_study import robustness
+    from coursekit.studies.propeller_tuning import robustness
 
     cases = robustness()
     table = robustness_table()

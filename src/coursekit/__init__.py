@@ -1,8 +1,15 @@
 """coursekit: the package behind the pendulum-control course.
 
-Layers, in the one direction data flows (see the design notes):
-``params`` -> ``models`` -> ``lti`` -> ``design`` -> ``discrete`` -> ``simulate``
--> ``metrics``; ``claims`` audits numbers from any layer.
+Layers, highest first; each imports only the layers below it (import-linter
+contracts in ``pyproject.toml`` enforce it, ``make test`` runs them):
+
+``views`` (tables, audit tables, figures, explorers) > ``claimsets`` (each
+chapter's claims) > ``claims`` (the audit core: imports nothing of the course) >
+``studies`` (each chapter's data) > ``sim`` (sampled-data loops) > ``design``
+(specs, root locus, the one PID type, tuning methods, the explorer's update) >
+``plants`` (the Plant interface: robot, propeller) > ``models`` (SymPy) >
+``params`` > ``sources`` (every published number, typed once) > ``metrics`` >
+``numerics`` (batched roots, ZOH, step response) > ``validators``.
 
 Notebooks start with :func:`expect_version`, so that a notebook written for one
 version of the package fails clearly, not obscurely, on an incompatible one.

@@ -49,6 +49,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from coursekit.validators import finite_number as _finite_number
+
 __all__ = [
     "Peak",
     "StepMetrics",
@@ -60,20 +62,6 @@ __all__ = [
     "steady_state_error",
     "step_metrics",
 ]
-
-
-def _finite_number(name: str, value: object) -> float:
-    if isinstance(value, bool):
-        raise ValueError(f"{name} must be a number, got a bool")
-    try:
-        v = float(value)  # type: ignore[arg-type]
-    except (TypeError, ValueError) as exc:
-        raise ValueError(f"{name} must be a number, got {value!r}") from exc
-    if math.isnan(v):
-        raise ValueError(f"{name} must be a number, got NaN")
-    if math.isinf(v):
-        raise ValueError(f"{name} must be finite, got {v}")
-    return v
 
 
 def _validate(t: object, y: object) -> tuple[np.ndarray, np.ndarray]:

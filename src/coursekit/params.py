@@ -7,7 +7,9 @@ them, always computed here from the formula, never typed in.
 
 Every field carries metadata: ``unit``, ``symbol`` (the source's symbol),
 ``where`` (the source's own label, as printed) and ``term`` (English and
-Portuguese names). :func:`describe` turns that into rows for a table.
+Portuguese names). :func:`describe` turns that into rows for a table. The
+default values and their labels are read from :mod:`coursekit.sources` (each
+published number is typed once, there).
 
 Validation happens on construction: a value that is not a real number, is NaN or
 infinite, or is zero or negative where the physics forbids it raises
@@ -20,6 +22,10 @@ import math
 from dataclasses import dataclass, field, fields
 from numbers import Real
 from typing import Any, Literal
+
+from coursekit.sources import Published
+from coursekit.sources import cintra2021 as cintra
+from coursekit.sources import teles2019 as teles
 
 __all__ = [
     "ChassisInertiaFormula",
@@ -41,20 +47,22 @@ _CHASSIS_FORMULAS: tuple[str, ...] = ("eq62-as-printed", "uniform-rectangle")
 
 
 def _param(
-    default: float,
+    published: Published,
     *,
     unit: str,
     symbol: str,
-    where: str,
     term: str,
 ) -> Any:
-    """A dataclass field with the metadata every physical parameter carries."""
+    """A dataclass field with the metadata every physical parameter carries.
+
+    Its default is ``published.value`` and its ``where`` is ``published.where``.
+    """
     return field(
-        default=default,
+        default=published.value,
         metadata={
             "unit": unit,
             "symbol": symbol,
-            "where": where,
+            "where": published.where,
             "term": term,
         },
     )
@@ -108,31 +116,31 @@ class TwoWheeledPendulumParams:
     """
 
     g: float = _param(
-        9.807, unit="m/s^2", symbol="g", where="Table 3",
+        cintra.TABLE3_GRAVITY, unit="m/s^2", symbol="g",
         term="acceleration of gravity (aceleração da gravidade)",
     )
     m_p: float = _param(
-        0.850, unit="kg", symbol="m_p", where="Table 3",
+        cintra.TABLE3_CHASSIS_MASS, unit="kg", symbol="m_p",
         term="chassis (pendulum body) mass (massa do chassi)",
     )
     R: float = _param(
-        0.040, unit="m", symbol="R", where="Table 3",
+        cintra.TABLE3_WHEEL_RADIUS, unit="m", symbol="R",
         term="wheel radius (raio das rodas)",
     )
     m_r: float = _param(
-        0.116, unit="kg", symbol="m_r", where="Table 3",
+        cintra.TABLE3_WHEEL_MASS, unit="kg", symbol="m_r",
         term="mass of one wheel with its motor rotor (massa das rodas)",
     )
     H: float = _param(
-        0.160, unit="m", symbol="H", where="Table 3",
+        cintra.TABLE3_CHASSIS_HEIGHT, unit="m", symbol="H",
         term="chassis height (altura do chassi)",
     )
     L: float = _param(
-        0.075, unit="m", symbol="L", where="Table 3",
+        cintra.TABLE3_CHASSIS_WIDTH, unit="m", symbol="L",
         term="chassis width (largura do chassi)",
     )
     l: float = _param(  # noqa: E741 - the source's symbol
-        0.045, unit="m", symbol="l", where="Table 3",
+        cintra.TABLE3_AXLE_TO_COM, unit="m", symbol="l",
         term="distance from the wheel axle to the centre of mass "
         "(distância do centro de massa até o centro da roda)",
     )
@@ -204,27 +212,27 @@ class PropellerPendulumParams:
     """
 
     m: float = _param(
-        1.8e-2, unit="kg", symbol="m", where="Section 3.1",
+        teles.SECTION_3_1_MASS, unit="kg", symbol="m",
         term="mass of the arm plus motor (massa da haste somada à do motor)",
     )
     L: float = _param(
-        0.282, unit="m", symbol="L", where="Section 3.1",
+        teles.SECTION_3_1_ARM_LENGTH, unit="m", symbol="L",
         term="arm length (comprimento da haste)",
     )
     g: float = _param(
-        9.81, unit="m/s^2", symbol="g", where="Section 3.1",
+        teles.SECTION_3_1_GRAVITY, unit="m/s^2", symbol="g",
         term="acceleration of gravity (aceleração da gravidade)",
     )
     omega_n: float = _param(
-        3.1621, unit="rad/s", symbol="\\omega_n", where="Section 3.1",
+        teles.SECTION_3_1_NATURAL_FREQUENCY, unit="rad/s", symbol="\\omega_n",
         term="natural frequency (frequência natural)",
     )
     zeta: float = _param(
-        0.1137, unit="1", symbol="\\zeta", where="Section 3.1",
+        teles.SECTION_3_1_DAMPING_RATIO, unit="1", symbol="\\zeta",
         term="damping ratio (coeficiente de amortecimento)",
     )
     K: float = _param(
-        0.00651, unit="N m/V", symbol="K", where="Section 3.1, Eq. (3.1)",
+        teles.SECTION_3_1_TORQUE_CONSTANT, unit="N m/V", symbol="K",
         term="torque per volt of the propeller (constante de ganho)",
     )
 
@@ -322,5 +330,7 @@ class PrintedSecondOrderPlant:
             object.__setattr__(self, name, validate_positive(name, getattr(self, name)))
 
 
-#: teles2019 Section 3.1's final G(s) = 1.3088 / (s^2 + 0.632 s + 9.998), as printed.
-TELES2019_PRINTED_PLANT = PrintedSecondOrderPlant(b0=1.3088, a1=0.632, a0=9.998, where="Section 3.1")
+#: teles2019 Section 3.1's final G(s) = 1.3088 / (s^2 + 0.632 s + 9.998), as printed
+#: (:data:`coursekit.sources.teles2019.SECTION_3_1_PLANT`).
+TELES2019_PRINTED_PLANT = PrintedSecondOrderPlant(*teles.SECTION_3_1_PLANT.value,
+                                                  where=teles.SECTION_3_1_PLANT.where)

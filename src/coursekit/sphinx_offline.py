@@ -10,7 +10,7 @@ Only what the CHTML TeX component needs is copied: ``tex-chtml.js``, its fonts,
 the TeX extensions it may load on demand, and the ``ui``/``a11y`` components its
 context menu loads.
 
-**plotly.js.** The static explorers (:mod:`coursekit.interactive`) are plotly
+**plotly.js.** The static explorers (:mod:`coursekit.views.explorer_static`) are plotly
 figures written as HTML with ``include_plotlyjs=False``: each page needs
 ``window.Plotly`` from somewhere. This extension copies one plotly.js bundle
 into ``_static/plotly/`` at the end of the build (once per site, however many

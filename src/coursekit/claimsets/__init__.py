@@ -9,10 +9,21 @@ course's one registry. Add a module here when a chapter adds claims.
 from __future__ import annotations
 
 from coursekit.claims import Claim
-from coursekit.claimsets import discrete_pid, parameters, propeller, rootlocus_design, twip_model
+from coursekit.claimsets import (
+    discrete_loop,
+    discrete_pid,
+    parameters,
+    propeller_model,
+    propeller_results,
+    propeller_tuning,
+    rootlocus_design,
+    rootlocus_results,
+    twip_model,
+)
 
 #: The chapters' claim modules, in book order.
-MODULES = (parameters, twip_model, rootlocus_design, discrete_pid, propeller)
+MODULES = (parameters, twip_model, rootlocus_design, rootlocus_results, discrete_pid, discrete_loop,
+           propeller_model, propeller_tuning, propeller_results)
 
 
 def all_claims() -> list[Claim]:

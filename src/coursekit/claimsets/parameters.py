@@ -5,18 +5,16 @@ cintra2021 Table 3 and Eqs. (62)-(63); teles2019 Section 3.1 and its Eq. (9).
 Tolerances say how closely a printed number can be expected to match: a value
 printed to ``n`` significant figures is allowed the half unit of its last digit
 (``PRINTED``), or a little more where the source visibly truncates instead of
-rounding (the note says so).
+rounding (the note says so). The published numbers are read from
+:mod:`coursekit.sources` (directly, or through the defaults of :mod:`coursekit.params`).
 """
 
 from __future__ import annotations
 
 from coursekit.claims import Claim, Tolerance
-from coursekit.params import (
-    STANDARD_GRAVITY,
-    TELES2019_PRINTED_PLANT,
-    PropellerPendulumParams,
-    TwoWheeledPendulumParams,
-)
+from coursekit.params import STANDARD_GRAVITY, PropellerPendulumParams, TwoWheeledPendulumParams
+from coursekit.sources import cintra2021 as cintra
+from coursekit.sources import teles2019 as teles
 
 # field name -> (claim id suffix, quantity, unit)
 _MEASURED_TWIP = {
@@ -41,7 +39,7 @@ def _cintra_claims() -> list[Claim]:
             source="cintra2021",
             where="Table 3",
             quantity="acceleration of gravity",
-            published=9.807,
+            published=cintra.TABLE3_GRAVITY.value,
             unit="m/s^2",
             recompute=lambda: STANDARD_GRAVITY,
             tolerance=Tolerance(abs=0.0005),
@@ -68,7 +66,7 @@ def _cintra_claims() -> list[Claim]:
             source="cintra2021",
             where="Table 3",
             quantity="chassis moment of inertia, from Eq. (62) as printed",
-            published=0.0039,
+            published=cintra.TABLE3_CHASSIS_INERTIA.value,
             unit="kg m^2",
             recompute=lambda: _twip(chassis_inertia="eq62-as-printed").J_p,
             tolerance=Tolerance(abs=0.00005),
@@ -81,7 +79,7 @@ def _cintra_claims() -> list[Claim]:
             source="cintra2021",
             where="Eq. (62)",
             quantity="chassis inertia of a uniform rectangle L x H about its centroid",
-            published=0.0039,
+            published=cintra.TABLE3_CHASSIS_INERTIA.value,
             unit="kg m^2",
             recompute=lambda: _twip(chassis_inertia="uniform-rectangle").J_p,
             tolerance=Tolerance(abs=0.00005),
@@ -95,7 +93,7 @@ def _cintra_claims() -> list[Claim]:
             source="cintra2021",
             where="Table 3",
             quantity="wheel moment of inertia, from Eq. (63)",
-            published=0.0000928,
+            published=cintra.TABLE3_WHEEL_INERTIA.value,
             unit="kg m^2",
             recompute=lambda: _twip().J_r,
             tolerance=Tolerance(abs=0.00000005),
@@ -141,7 +139,7 @@ def _teles_claims() -> list[Claim]:
             source="teles2019",
             where="Section 3.1",
             quantity="acceleration of gravity",
-            published=9.81,
+            published=teles.SECTION_3_1_GRAVITY.value,
             unit="m/s^2",
             recompute=lambda: STANDARD_GRAVITY,
             tolerance=Tolerance(abs=0.005),
@@ -153,7 +151,7 @@ def _teles_claims() -> list[Claim]:
             source="teles2019",
             where="Eq. (9)",
             quantity="s coefficient of P(s), 2 zeta omega_n",
-            published=0.719,
+            published=teles.EQ9_POLYNOMIAL.value[0],
             unit="1/s",
             recompute=lambda: 2 * _prop().zeta * _prop().omega_n,
             tolerance=Tolerance(abs=0.0005),
@@ -165,7 +163,7 @@ def _teles_claims() -> list[Claim]:
             source="teles2019",
             where="Eq. (9)",
             quantity="constant term of P(s), omega_n^2",
-            published=9.998,
+            published=teles.EQ9_POLYNOMIAL.value[1],
             unit="1/s^2",
             recompute=lambda: _prop().omega_n ** 2,
             tolerance=Tolerance(rel=0.001),
@@ -178,7 +176,7 @@ def _teles_claims() -> list[Claim]:
             source="teles2019",
             where="Section 3.1",
             quantity="moment of inertia J = m g L / omega_n^2",
-            published=0.00498,
+            published=teles.SECTION_3_1_INERTIA.value,
             unit="kg m^2",
             recompute=lambda: _prop().J,
             tolerance=Tolerance(abs=0.000005),
@@ -190,7 +188,7 @@ def _teles_claims() -> list[Claim]:
             source="teles2019",
             where="Section 3.1",
             quantity="viscous friction c = 2 zeta omega_n J",
-            published=0.00349,
+            published=teles.SECTION_3_1_FRICTION.value,
             unit="N m s/rad",
             recompute=lambda: _prop().c,
             tolerance=Tolerance(abs=0.000005),
@@ -204,7 +202,7 @@ def _teles_claims() -> list[Claim]:
             source="teles2019",
             where="Section 3.1",
             quantity="s coefficient of the denominator of G(s), c/J",
-            published=TELES2019_PRINTED_PLANT.a1,
+            published=teles.SECTION_3_1_PLANT.value[1],
             unit="1/s",
             recompute=lambda: _prop().denominator[1],
             tolerance=Tolerance(abs=0.0005),
@@ -218,7 +216,7 @@ def _teles_claims() -> list[Claim]:
             source="teles2019",
             where="Section 3.1",
             quantity="constant term of the denominator of G(s), m g L / J",
-            published=TELES2019_PRINTED_PLANT.a0,
+            published=teles.SECTION_3_1_PLANT.value[2],
             unit="1/s^2",
             recompute=lambda: _prop().denominator[2],
             tolerance=Tolerance(rel=0.001),
@@ -230,7 +228,7 @@ def _teles_claims() -> list[Claim]:
             source="teles2019",
             where="Section 3.1, Eq. (3.1)",
             quantity="torque per volt K = m g L theta / V",
-            published=0.00651,
+            published=teles.SECTION_3_1_TORQUE_CONSTANT.value,
             unit="N m/V",
             verdict="not-checkable",
             note="Eq. (3.1) needs a static angle-per-volt reading theta/V that the report does not "
@@ -241,7 +239,7 @@ def _teles_claims() -> list[Claim]:
             source="teles2019",
             where="Section 3.1",
             quantity="numerator of G(s), K/J",
-            published=TELES2019_PRINTED_PLANT.b0,
+            published=teles.SECTION_3_1_PLANT.value[0],
             unit="rad/(V s^2)",
             recompute=lambda: _prop().numerator,
             tolerance=Tolerance(rel=0.002),

@@ -1,9 +1,9 @@
-"""Claims of the root-locus PID design: cintra2021 Section 5.3 (Eqs. (66)-(89)) and its scripts.
+"""Claims of the root-locus PID design, step by step: cintra2021 Section 5.3, Eqs. (66)-(89).
 
 teles2019's rltool PID (Sections 3.4 and 4.1) prints no gains; its claims
 (``prop.s34.gains``, ``prop.s41.*``: not checkable, except that the reported
 5.7 % and 2.98 s are inside the report's margins) are in
-:mod:`coursekit.claimsets.propeller`.
+:mod:`coursekit.claimsets.propeller_tuning`.
 
 **The plant the procedure is checked on.** Every number of Section 5.3 is
 recomputed on the thesis's own plant, ``ROBOT.transfer_function("published")``: Eq. (64) at
@@ -28,9 +28,15 @@ the thesis's own rounded numbers is therefore ``reproduced``: Eq. (72)'s
 103.758 is exactly 148.14 + 81.858 - 126.24, while full precision gives 103.757.
 
 **What is separate.** The requirements of Section 5.3 are checked on the
-continuous closed loop (Eq. (89)) with :mod:`coursekit.metrics`. What the
-thesis's printed controller does on the course's corrected plant is in the
-claims whose ids end in ``.corrected``.
+continuous closed loop (Eq. (89)) with :mod:`coursekit.metrics`; those claims,
+the thesis's scripts (Apêndices IV and VII) and what the thesis's printed
+controller does on the course's corrected plant (the claims whose ids end in
+``.corrected``) are in :mod:`coursekit.claimsets.rootlocus_results`, which uses
+this module's design (:func:`design`), loop check (:func:`loop_check`) and
+tolerance rule (:func:`printed_tol`).
+
+The published numbers (requirements, printed results and gains) are read from
+:mod:`coursekit.sources.cintra2021`; none is typed here.
 """
 
 from __future__ import annotations
@@ -49,15 +55,40 @@ from coursekit.claims import Claim, Tolerance
 from coursekit.design import rootlocus as rl
 from coursekit.design import specs
 from coursekit.plants import ROBOT
+from coursekit.sources.cintra2021 import (
+    EQ64_PLANT,
+    EQ67_DAMPING_RATIO,
+    EQ68_NATURAL_FREQUENCY,
+    EQ69_DESIGN_POLE,
+    EQ72_LHP_POLE_ANGLE,
+    EQ72_PD_ZERO_ANGLE,
+    EQ72_RHP_POLE_ANGLE,
+    EQ72_ZERO_ANGLE,
+    EQ74_PD_ZERO,
+    EQ77_PD_GAIN,
+    EQ79_NUMERATOR,
+    EQ80_PI_ZERO,
+    EQ82_PID_GAIN,
+    EQ85_PI_ZERO,
+    EQ89_CLOSED_LOOP,
+    EQS86_88_PID_GAINS,
+    SECTION_5_3_OVERSHOOT,
+    SECTION_5_3_SETTLING_TIME,
+    SECTION_5_3_STEADY_STATE_ERROR,
+)
 
 #: Section 5.3's requirements.
-OVERSHOOT_PCT = 10.0
-SETTLING_TIME = 0.5
-SS_ERROR_MAX = 0.02
+OVERSHOOT_PCT: float = SECTION_5_3_OVERSHOOT.value
+SETTLING_TIME: float = SECTION_5_3_SETTLING_TIME.value
+#: The steady-state error bound as a fraction (the thesis prints 2 %).
+SS_ERROR_MAX: float = SECTION_5_3_STEADY_STATE_ERROR.value / 100.0
 #: The PI zero the thesis chose (Eq. (80)).
-PI_ZERO = 0.1
-#: The controller as printed, Eqs. (86)-(88).
-PRINTED_GAINS = (9.7289, 0.9549, 1.7924)
+PI_ZERO: float = EQ80_PI_ZERO.value
+#: The controller as printed, Eqs. (86)-(88): (Kp, Ki, Kd).
+PRINTED_GAINS: tuple[float, float, float] = EQS86_88_PID_GAINS.value
+#: Eq. (69)'s design pole P_d = -8 + j10.915, and the printed digits of its imaginary part.
+_PD = EQ69_DESIGN_POLE.value
+_WD = repr(_PD.imag)
 
 _CINTRA = "cintra2021"
 
@@ -69,7 +100,7 @@ def _half_unit(text: str) -> float:
     return 0.5 * 10.0 ** (-decimals)
 
 
-def _tol(printed: str, f: Callable[..., Any] | None = None, **inputs: str) -> Tolerance:
+def printed_tol(printed: str, f: Callable[..., Any] | None = None, **inputs: str) -> Tolerance:
     """The tolerance rule of the module docstring.
 
     ``f(**inputs)`` is the equation as printed, evaluated at the printed inputs
@@ -86,12 +117,6 @@ def _tol(printed: str, f: Callable[..., Any] | None = None, **inputs: str) -> To
             dn[k] -= h
             tol += abs(complex(f(**up)) - complex(f(**dn))) / 2.0
     return Tolerance(abs=tol)
-
-
-@lru_cache(maxsize=None)
-def _plant(version: str) -> control.TransferFunction:
-    """``ROBOT.transfer_function(version)``, built once (it goes through SymPy)."""
-    return ROBOT.transfer_function(version)
 
 
 # ---------------------------------------------------------------- the design, recomputed
@@ -116,7 +141,7 @@ class _Design:
 @lru_cache(maxsize=1)
 def design() -> _Design:
     """Section 5.3 at full precision on ``ROBOT.transfer_function("published")``, with coursekit.design."""
-    G = _plant("published")
+    G = ROBOT.transfer_function("published")
     zeta = specs.damping_ratio(OVERSHOOT_PCT)
     wn = specs.natural_frequency(zeta, SETTLING_TIME)
     pd = specs.design_pole(OVERSHOOT_PCT, SETTLING_TIME)
@@ -168,13 +193,18 @@ class LoopCheck:
                 and abs(self.metrics.steady_state_error) < SS_ERROR_MAX)
 
 
+def _polynomials(T: control.TransferFunction) -> tuple[np.ndarray, np.ndarray]:
+    nums, dens = control.tfdata(T)
+    return np.asarray(nums[0][0], float), np.asarray(dens[0][0], float)
+
+
 def _dc(T: control.TransferFunction) -> float:
-    num, den = np.asarray(T.num[0][0], float), np.asarray(T.den[0][0], float)
+    num, den = _polynomials(T)
     return float(num[-1] / den[-1])
 
 
 def _feedthrough(T: control.TransferFunction) -> float:
-    num, den = np.asarray(T.num[0][0], float), np.asarray(T.den[0][0], float)
+    num, den = _polynomials(T)
     return float(num[0] / den[0]) if num.size == den.size else 0.0
 
 
@@ -186,7 +216,7 @@ def loop_check(version: str, controller: str = "printed") -> LoopCheck:
     ``"recomputed"``: the full-precision design. Metrics over 0-4 s (the
     slowest stable mode here decays as exp(-8 t)), 4001 samples.
     """
-    G = _plant(version)
+    G = ROBOT.transfer_function(version)
     C = _printed_controller() if controller == "printed" else rl.pid(*design().gains)
     T = rl.closed_loop(G, C)
     poles = tuple(complex(p) for p in rl.closed_loop_poles(G, C))
@@ -202,44 +232,33 @@ def loop_check(version: str, controller: str = "printed") -> LoopCheck:
 def pd_loop_settling() -> float:
     """2 % settling time (band 0.02 about the final value 0) of the PD loop, Fig. 30."""
     d = design()
-    T = rl.closed_loop(_plant("published"), rl.pd(d.zc, d.k_pd))
+    T = rl.closed_loop(ROBOT.transfer_function("published"), rl.pd(d.zc, d.k_pd))
     t = np.linspace(0.0, 2.0, 20001)
     y = np.asarray(control.step_response(T, t).outputs, dtype=float)
     return metrics.settling_time(t, y, _dc(T), band=0.02)
 
 
-def zero_compensador_as_printed(sys: control.TransferFunction, point: complex) -> float:
-    """Apêndice VII's ``zeroCompensador`` transcribed literally (MATLAB ``atan`` is in radians)."""
-    poles = control.poles(sys)
-    zeros = control.zeros(sys)
-
-    def theta(r: complex) -> float:
-        a = math.atan(point.imag / abs(point.real - r.real))
-        return abs(a - 180.0) if point.real < r.real else abs(a)
-
-    theta_zero = sum(theta(p) for p in poles) - sum(theta(z) for z in zeros)
-    return point.imag / math.tan(math.radians(theta_zero)) + abs(point.real)
-
-
 # ---------------------------------------------------------------- printed equations as functions
 def _g_printed(s: complex, b: float, a0: float) -> complex:
-    return -b * s / (s * s - a0)
+    """Eq. (64): G(s) = b s / (s^2 + a0), with the printed b = -0.8401 and a0 = -91.4209."""
+    return b * s / (s * s + a0)
 
 
 def _eq77(zc: float, b: float, a0: float, wd: float) -> float:
-    s = complex(-8.0, wd)
+    s = complex(_PD.real, wd)
     return abs(1.0 / ((s + zc) * _g_printed(s, b, a0)))
 
 
 def _eq82(zc: float, b: float, a0: float, wd: float) -> float:
-    s = complex(-8.0, wd)
+    s = complex(_PD.real, wd)
     return abs(1.0 / ((s + zc) * ((s + PI_ZERO) / s) * _g_printed(s, b, a0)))
 
 
-def _c(id_: str, where: str, quantity: str, published: Any, unit: str, recompute: Callable[[], Any] | None,
-       note: str, tolerance: Tolerance | None = None, verdict: str = "reproduced",
-       cause: str | None = None, compare: Callable[[Any, Any], bool] | None = None,
-       source: str = _CINTRA) -> Claim:
+def claim(id_: str, where: str, quantity: str, published: Any, unit: str, recompute: Callable[[], Any] | None,
+          note: str, tolerance: Tolerance | None = None, verdict: str = "reproduced",
+          cause: str | None = None, compare: Callable[[Any, Any], bool] | None = None,
+          source: str = _CINTRA) -> Claim:
+    """A cintra2021 claim of Section 5.3 (positional: id, where, quantity, published, unit, recompute, note)."""
     return Claim(id=id_, source=source, where=where, quantity=quantity, published=published, unit=unit,
                  recompute=recompute, tolerance=tolerance, verdict=verdict, cause=cause,
                  note=note, compare=compare)
@@ -247,7 +266,7 @@ def _c(id_: str, where: str, quantity: str, published: Any, unit: str, recompute
 
 def _eq66_holds() -> bool:
     """Eq. (66) against the poles of wn^2 / (s^2 + 2 zeta wn s + wn^2) for a grid of zeta, wn."""
-    for z in (0.1, 0.3, 0.591, 0.8, 0.95):
+    for z in (0.1, 0.3, EQ67_DAMPING_RATIO.value, 0.8, 0.95):
         for wn in (0.5, 3.0, 13.5):
             poles = np.roots([1.0, 2 * z * wn, wn * wn])
             upper = complex(poles[np.argmax(poles.imag)])
@@ -272,249 +291,199 @@ def _nearest_closed_loop_pole(L: control.TransferFunction, K: float) -> complex:
 
 def _cintra_claims() -> list[Claim]:
     d = design  # evaluated lazily inside each recompute
-    G = lambda: _plant("published")  # noqa: E731
+    G = lambda: ROBOT.transfer_function("published")  # noqa: E731
     pid_loop_note = (
         "1 + L = 0 with L = K (s + 5.3277)(s + 0.1)(-0.8401 s)/(s (s^2 - 91.4209)); the controller's "
         "integrator cancels the plant's zero at s = 0 exactly.")
     out = [
         # ---------------------------------------------------------------- 5.3.1 design pole
-        _c("twip.eq66", "Eq. (66)", "design poles of an ideal second-order system",
-           "P_d = -zeta wn +- j wn sqrt(1 - zeta^2)", "",
-           lambda: "roots of s^2 + 2 zeta wn s + wn^2 (0 < zeta < 1)",
-           "Right: the roots of s^2 + 2 zeta wn s + wn^2 for 0 < zeta < 1 (checked numerically "
-           "on a grid of zeta and wn).",
-           compare=lambda _p, _r: _eq66_holds()),
-        _c("twip.eq67", "Eq. (67)", "damping ratio for 10 % overshoot", 0.591, "",
-           lambda: d().zeta,
-           "zeta = 0.59116; the printed result is right although the printed formula is not "
-           "(twip.eq67.formula).",
-           tolerance=_tol("0.591")),
-        _c("twip.eq67.formula", "Eq. (67)",
-           "Eq. (67)'s formula as printed (with its '* 100'), evaluated at OS = 10 %", 0.591, "",
-           lambda: 100.0 * specs.damping_ratio(OVERSHOOT_PCT),
-           "The printed formula ends in a stray '* 100', which would give zeta = 59.1; the value "
-           "printed after it (0.591) and the MATLAB scripts (Apêndices IV, VI, X) have no factor 100.",
-           tolerance=_tol("0.591"), verdict="differs", cause="typo"),
-        _c("twip.eq68", "Eq. (68)", "natural frequency for Ts = 0.5 s (2 % rule Ts ~ 4/(zeta wn))",
-           13.533, "rad/s", lambda: d().wn,
-           "wn = 4/(0.5 x 0.59116) = 13.5328 with the unrounded zeta (the printed 0.591 gives 13.536, "
-           "within the rounding of zeta). 4/(zeta wn) is the usual 2 % rule; the exact 2 % envelope "
-           "would ask for wn = 13.96, but the ideal second-order response with zeta = 0.591, "
-           "wn = 13.533 settles (2 %) in 0.438 s, so the rule is safe here.",
-           tolerance=_tol("13.533", lambda zeta: 4.0 / (0.5 * zeta), zeta="0.591")),
-        _c("twip.eq69", "Eq. (69)", "design pole P_d (upper)", complex(-8.0, 10.915), "rad/s",
-           lambda: d().pd,
-           "P_d = -8 + j10.9150. Its real part is -4/Ts = -8 exactly, whatever the overshoot.",
-           tolerance=_tol("10.915")),
+        claim("twip.eq66", "Eq. (66)", "design poles of an ideal second-order system",
+              "P_d = -zeta wn +- j wn sqrt(1 - zeta^2)", "",
+              lambda: "roots of s^2 + 2 zeta wn s + wn^2 (0 < zeta < 1)",
+              "Right: the roots of s^2 + 2 zeta wn s + wn^2 for 0 < zeta < 1 (checked numerically "
+              "on a grid of zeta and wn).",
+              compare=lambda _p, _r: _eq66_holds()),
+        claim("twip.eq67", "Eq. (67)", "damping ratio for 10 % overshoot", EQ67_DAMPING_RATIO.value, "",
+              lambda: d().zeta,
+              "zeta = 0.59116; the printed result is right although the printed formula is not "
+              "(twip.eq67.formula).",
+              tolerance=printed_tol(EQ67_DAMPING_RATIO.text)),
+        claim("twip.eq67.formula", "Eq. (67)",
+              "Eq. (67)'s formula as printed (with its '* 100'), evaluated at OS = 10 %",
+              EQ67_DAMPING_RATIO.value, "",
+              lambda: 100.0 * specs.damping_ratio(OVERSHOOT_PCT),
+              "The printed formula ends in a stray '* 100', which would give zeta = 59.1; the value "
+              "printed after it (0.591) and the MATLAB scripts (Apêndices IV, VI, X) have no factor 100.",
+              tolerance=printed_tol(EQ67_DAMPING_RATIO.text), verdict="differs", cause="typo"),
+        claim("twip.eq68", "Eq. (68)", "natural frequency for Ts = 0.5 s (2 % rule Ts ~ 4/(zeta wn))",
+              EQ68_NATURAL_FREQUENCY.value, "rad/s", lambda: d().wn,
+              "wn = 4/(0.5 x 0.59116) = 13.5328 with the unrounded zeta (the printed 0.591 gives 13.536, "
+              "within the rounding of zeta). 4/(zeta wn) is the usual 2 % rule; the exact 2 % envelope "
+              "would ask for wn = 13.96, but the ideal second-order response with zeta = 0.591, "
+              "wn = 13.533 settles (2 %) in 0.438 s, so the rule is safe here.",
+              tolerance=printed_tol(EQ68_NATURAL_FREQUENCY.text, lambda zeta: 4.0 / (SETTLING_TIME * zeta),
+                                    zeta=EQ67_DAMPING_RATIO.text)),
+        claim("twip.eq69", "Eq. (69)", "design pole P_d (upper)", _PD, "rad/s",
+              lambda: d().pd,
+              "P_d = -8 + j10.9150. Its real part is -4/Ts = -8 exactly, whatever the overshoot.",
+              tolerance=printed_tol(_WD)),
         # ---------------------------------------------------------------- 5.3.2 PD
-        _c("twip.eq71", "Eq. (71)", "angle condition used: sum of angles = 0 deg + k 360 deg "
-           "(positive-feedback rules)", "0 deg (mod 360)", "",
-           lambda: "0 deg (mod 360)" if rl.rule_sign(G()) == -1 else "180 deg (mod 360)",
-           "Right, for the stated reason: the loop is closed with negative feedback (MATLAB's "
-           "feedback(gs, 1), Eq. (89)), and 1 + K G = 0 with G = -0.8401 s/(s^2 - 91.4209) is "
-           "1 - 0.8401 K s/(s^2 - 91.4209) = 0, so the pole-zero angles must sum to 0 deg for K > 0. "
-           "'Positive feedback' names the rule, not the loop."),
-        _c("twip.eq72.pole_rhp", "Eq. (72)", "angle from the pole at +9.5616 to P_d", 148.14, "deg",
-           lambda: d().pole_angles[0], "148.138 deg.", tolerance=_tol("148.14")),
-        _c("twip.eq72.pole_lhp", "Eq. (72)", "angle from the pole at -9.5616 to P_d", 81.858, "deg",
-           lambda: d().pole_angles[1], "81.858 deg.", tolerance=_tol("81.858")),
-        _c("twip.eq72.zero", "Eq. (72)", "angle from the plant's zero at the origin to P_d", 126.24, "deg",
-           lambda: d().zero_angle, "126.239 deg.", tolerance=_tol("126.24")),
-        _c("twip.eq72", "Eq. (72)", "angle theta_z the PD zero must add at P_d", 103.758, "deg",
-           lambda: d().theta_z,
-           "103.7568 deg at full precision (python-control's phase of G at P_d agrees); the printed "
-           "103.758 is exactly (148.14 + 81.858) - 126.24, the arithmetic on the rounded angles.",
-           tolerance=_tol("103.758", lambda a, b, c: a + b - c, a="148.14", b="81.858", c="126.24")),
-        _c("twip.eq73", "Eq. (73)", "tan(theta_z) = omega_d / (z_c - sigma_d)",
-           "tan(theta_z) = omega_d / (z_c - sigma_d)", "",
-           lambda: "tan(theta_z) = omega_d / (z_c - sigma_d), sigma_d = |Re P_d|",
-           "Right with sigma_d = |Re P_d| = 8: the zero at -z_c sees P_d at horizontal distance "
-           "z_c - sigma_d (negative here, since theta_z > 90 deg).",
-           compare=lambda _p, _r: _eq73_holds()),
-        _c("twip.eq74", "Eq. (74)", "PD zero z_c (zero at s = -z_c)", 5.3277, "",
-           lambda: d().zc,
-           "z_c = 5.32774 at full precision; the printed inputs 10.915/tan(103.758) + 8 give 5.32750, "
-           "inside their rounding.",
-           tolerance=_tol("5.3277", lambda wd, th: wd / math.tan(math.radians(th)) + 8.0,
-                          wd="10.915", th="103.758")),
-        _c("twip.eq75", "Eq. (75)", "PD zero in G_PD(s) = K_PD (s + z_c)", 5.3277, "",
-           lambda: d().zc, "Restates Eq. (74).", tolerance=_tol("5.3277")),
-        _c("twip.eq76", "Eq. (76)",
-           "closed-loop pole placed by the magnitude condition K = 1/(|G_PD| |G|) (P_d)",
-           complex(-8.0, 10.915), "rad/s",
-           lambda: _nearest_closed_loop_pole(G() * rl.pd(d().zc, 1.0), d().k_pd),
-           "Right, with G_PD = (s + z_c) without its gain, as Eq. (77) uses it: P_d satisfies the angle "
-           "condition, so K = 1/|L(P_d)| places a closed-loop pole there (python-control's "
-           "root_locus_map finds it within 1e-9 of the full-precision P_d).",
-           tolerance=_tol("10.915")),
-        _c("twip.eq77", "Eq. (77)", "PD gain K_PD", 1.7846, "",
-           lambda: d().k_pd,
-           "K_PD = 1.78464 at full precision (the printed inputs give 1.78455).",
-           tolerance=_tol("1.7846", _eq77, zc="5.3277", b="0.8401", a0="91.4209", wd="10.915")),
-        _c("twip.eq78", "Eq. (78)", "G_PD = K_PD (s + z_c): gain and zero", [1.7846, 5.3277], "",
-           lambda: [d().k_pd, d().zc], "Restates Eqs. (74) and (77).", tolerance=_tol("1.7846")),
+        claim("twip.eq71", "Eq. (71)", "angle condition used: sum of angles = 0 deg + k 360 deg "
+              "(positive-feedback rules)", "0 deg (mod 360)", "",
+              lambda: "0 deg (mod 360)" if rl.rule_sign(G()) == -1 else "180 deg (mod 360)",
+              "Right, for the stated reason: the loop is closed with negative feedback (MATLAB's "
+              "feedback(gs, 1), Eq. (89)), and 1 + K G = 0 with G = -0.8401 s/(s^2 - 91.4209) is "
+              "1 - 0.8401 K s/(s^2 - 91.4209) = 0, so the pole-zero angles must sum to 0 deg for K > 0. "
+              "'Positive feedback' names the rule, not the loop."),
+        claim("twip.eq72.pole_rhp", "Eq. (72)", "angle from the pole at +9.5616 to P_d",
+              EQ72_RHP_POLE_ANGLE.value, "deg",
+              lambda: d().pole_angles[0], "148.138 deg.", tolerance=printed_tol(EQ72_RHP_POLE_ANGLE.text)),
+        claim("twip.eq72.pole_lhp", "Eq. (72)", "angle from the pole at -9.5616 to P_d",
+              EQ72_LHP_POLE_ANGLE.value, "deg",
+              lambda: d().pole_angles[1], "81.858 deg.", tolerance=printed_tol(EQ72_LHP_POLE_ANGLE.text)),
+        claim("twip.eq72.zero", "Eq. (72)", "angle from the plant's zero at the origin to P_d",
+              EQ72_ZERO_ANGLE.value, "deg",
+              lambda: d().zero_angle, "126.239 deg.", tolerance=printed_tol(EQ72_ZERO_ANGLE.text)),
+        claim("twip.eq72", "Eq. (72)", "angle theta_z the PD zero must add at P_d",
+              EQ72_PD_ZERO_ANGLE.value, "deg",
+              lambda: d().theta_z,
+              "103.7568 deg at full precision (python-control's phase of G at P_d agrees); the printed "
+              "103.758 is exactly (148.14 + 81.858) - 126.24, the arithmetic on the rounded angles.",
+              tolerance=printed_tol(EQ72_PD_ZERO_ANGLE.text, lambda a, b, c: a + b - c,
+                                    a=EQ72_RHP_POLE_ANGLE.text, b=EQ72_LHP_POLE_ANGLE.text,
+                                    c=EQ72_ZERO_ANGLE.text)),
+        claim("twip.eq73", "Eq. (73)", "tan(theta_z) = omega_d / (z_c - sigma_d)",
+              "tan(theta_z) = omega_d / (z_c - sigma_d)", "",
+              lambda: "tan(theta_z) = omega_d / (z_c - sigma_d), sigma_d = |Re P_d|",
+              "Right with sigma_d = |Re P_d| = 8: the zero at -z_c sees P_d at horizontal distance "
+              "z_c - sigma_d (negative here, since theta_z > 90 deg).",
+              compare=lambda _p, _r: _eq73_holds()),
+        claim("twip.eq74", "Eq. (74)", "PD zero z_c (zero at s = -z_c)", EQ74_PD_ZERO.value, "",
+              lambda: d().zc,
+              "z_c = 5.32774 at full precision; the printed inputs 10.915/tan(103.758) + 8 give 5.32750, "
+              "inside their rounding.",
+              tolerance=printed_tol(EQ74_PD_ZERO.text,
+                                    lambda wd, th: wd / math.tan(math.radians(th)) - _PD.real,
+                                    wd=_WD, th=EQ72_PD_ZERO_ANGLE.text)),
+        claim("twip.eq75", "Eq. (75)", "PD zero in G_PD(s) = K_PD (s + z_c)", EQ74_PD_ZERO.value, "",
+              lambda: d().zc, "Restates Eq. (74).", tolerance=printed_tol(EQ74_PD_ZERO.text)),
+        claim("twip.eq76", "Eq. (76)",
+              "closed-loop pole placed by the magnitude condition K = 1/(|G_PD| |G|) (P_d)",
+              _PD, "rad/s",
+              lambda: _nearest_closed_loop_pole(G() * rl.pd(d().zc, 1.0), d().k_pd),
+              "Right, with G_PD = (s + z_c) without its gain, as Eq. (77) uses it: P_d satisfies the angle "
+              "condition, so K = 1/|L(P_d)| places a closed-loop pole there (python-control's "
+              "root_locus_map finds it within 1e-9 of the full-precision P_d).",
+              tolerance=printed_tol(_WD)),
+        claim("twip.eq77", "Eq. (77)", "PD gain K_PD", EQ77_PD_GAIN.value, "",
+              lambda: d().k_pd,
+              "K_PD = 1.78464 at full precision (the printed inputs give 1.78455).",
+              tolerance=printed_tol(EQ77_PD_GAIN.text, _eq77, zc=EQ74_PD_ZERO.text,
+                                    b=EQ64_PLANT.text[0], a0=EQ64_PLANT.text[1], wd=_WD)),
+        claim("twip.eq78", "Eq. (78)", "G_PD = K_PD (s + z_c): gain and zero",
+              [EQ77_PD_GAIN.value, EQ74_PD_ZERO.value], "",
+              lambda: [d().k_pd, d().zc], "Restates Eqs. (74) and (77).",
+              tolerance=printed_tol(EQ77_PD_GAIN.text)),
         # ---------------------------------------------------------------- 5.3.3 PI
-        _c("twip.eq79", "Eq. (79)", "numerator of G(s)(s + z_c): coefficients of s^2 and s",
-           [-0.8401, -4.5134], "",
-           lambda: [float(c) for c in np.polymul(_plant("published").num[0][0], [1.0, d().zc])[:2]],
-           "-0.8401 s (s + 5.3277) = -0.8401 s^2 - 4.4758 s (full precision -4.4756): the printed "
-           "4.5134 matches no rounding of the inputs (it would need z_c = 5.3725). Nothing downstream "
-           "uses it: Eq. (82) is evaluated from the factors.",
-           tolerance=_tol("4.5134", lambda b, zc: b * zc, b="0.8401", zc="5.3277"),
-           verdict="differs", cause="arithmetic"),
-        _c("twip.eq80", "Eq. (80)", "PI zero from the angle condition (G G_PD with a pole at 0)", 0.1, "",
-           lambda: d().pi_zero_from_angle,
-           "Not from the angle condition: P_d is already on the PD locus, so the PI's pole at 0 "
-           "(-126.24 deg) is repaid only by a zero at exactly 0 (recomputed: 0 to 1e-15), which "
-           "cancels the PI. The scripts (Apêndices IV, X) compute zci and then overwrite it with "
-           "zci = 0.1: a choice of a zero near the origin (an 'ideal integral' compensator), "
-           "not a calculation as the text says.",
-           tolerance=_tol("0.1"), verdict="differs", cause="method"),
-        _c("twip.eq81", "Eq. (81)", "magnitude condition of Eq. (81) puts a closed-loop pole at P_d",
-           complex(-8.0, 10.915), "rad/s",
-           lambda: _nearest_closed_loop_pole(G() * rl.pid_from_zeros(d().zc, PI_ZERO, 1.0), d().k_pi),
-           "With the chosen PI zero 0.1, P_d misses the angle condition by 0.34 deg, so no gain puts "
-           "a pole there; K = 1/|L(P_d)| is still a number, and the closed-loop poles land at "
-           "-8.080 +- j10.820 (zeta = 0.598, wn = 13.50): close, because the PI zero and pole "
-           "nearly cancel. " + pid_loop_note,
-           tolerance=_tol("10.915"), verdict="differs", cause="method"),
-        _c("twip.eq82", "Eq. (82)", "PID gain K (K_PI) from the magnitude condition", 1.7924, "",
-           lambda: d().k_pi,
-           "K = 1.79244 at full precision (the printed inputs give 1.79234).",
-           tolerance=_tol("1.7924", _eq82, zc="5.3277", b="0.8401", a0="91.4209", wd="10.915")),
-        _c("twip.eq83", "Eq. (83)", "G_PI = K_PI (s + 0.1)/s: gain and zero", [1.7924, 0.1], "",
-           lambda: [d().k_pi, PI_ZERO], "Restates Eqs. (80) and (82).", tolerance=_tol("1.7924")),
+        claim("twip.eq79", "Eq. (79)", "numerator of G(s)(s + z_c): coefficients of s^2 and s",
+              list(EQ79_NUMERATOR.value), "",
+              lambda: [float(c) for c in np.polymul(_polynomials(G())[0], [1.0, d().zc])[:2]],
+              "-0.8401 s (s + 5.3277) = -0.8401 s^2 - 4.4758 s (full precision -4.4756): the printed "
+              "4.5134 matches no rounding of the inputs (it would need z_c = 5.3725). Nothing downstream "
+              "uses it: Eq. (82) is evaluated from the factors.",
+              tolerance=printed_tol(EQ79_NUMERATOR.text[1], lambda b, zc: b * zc, b=EQ79_NUMERATOR.text[0],
+                                    zc=EQ74_PD_ZERO.text),
+              verdict="differs", cause="arithmetic"),
+        claim("twip.eq80", "Eq. (80)", "PI zero from the angle condition (G G_PD with a pole at 0)",
+              EQ80_PI_ZERO.value, "",
+              lambda: d().pi_zero_from_angle,
+              "Not from the angle condition: P_d is already on the PD locus, so the PI's pole at 0 "
+              "(-126.24 deg) is repaid only by a zero at exactly 0 (recomputed: 0 to 1e-15), which "
+              "cancels the PI. The scripts (Apêndices IV, X) compute zci and then overwrite it with "
+              "zci = 0.1: a choice of a zero near the origin (an 'ideal integral' compensator), "
+              "not a calculation as the text says.",
+              tolerance=printed_tol(EQ80_PI_ZERO.text), verdict="differs", cause="method"),
+        claim("twip.eq81", "Eq. (81)", "magnitude condition of Eq. (81) puts a closed-loop pole at P_d",
+              _PD, "rad/s",
+              lambda: _nearest_closed_loop_pole(G() * rl.pid_from_zeros(d().zc, PI_ZERO, 1.0), d().k_pi),
+              "With the chosen PI zero 0.1, P_d misses the angle condition by 0.34 deg, so no gain puts "
+              "a pole there; K = 1/|L(P_d)| is still a number, and the closed-loop poles land at "
+              "-8.080 +- j10.820 (zeta = 0.598, wn = 13.50): close, because the PI zero and pole "
+              "nearly cancel. " + pid_loop_note,
+              tolerance=printed_tol(_WD), verdict="differs", cause="method"),
+        claim("twip.eq82", "Eq. (82)", "PID gain K (K_PI) from the magnitude condition",
+              EQ82_PID_GAIN.value, "",
+              lambda: d().k_pi,
+              "K = 1.79244 at full precision (the printed inputs give 1.79234).",
+              tolerance=printed_tol(EQ82_PID_GAIN.text, _eq82, zc=EQ74_PD_ZERO.text,
+                                    b=EQ64_PLANT.text[0], a0=EQ64_PLANT.text[1], wd=_WD)),
+        claim("twip.eq83", "Eq. (83)", "G_PI = K_PI (s + 0.1)/s: gain and zero",
+              [EQ82_PID_GAIN.value, EQ80_PI_ZERO.value], "",
+              lambda: [d().k_pi, PI_ZERO], "Restates Eqs. (80) and (82).",
+              tolerance=printed_tol(EQ82_PID_GAIN.text)),
         # ---------------------------------------------------------------- 5.3.4 PID
-        _c("twip.eq84", "Eq. (84)", "overall gain K of G_PID = K (s + 0.1)(s + 5.3277)/s", 1.7924, "",
-           lambda: rl.gain_for_point(G() * rl.pid_from_zeros(d().zc, PI_ZERO, 1.0), d().pd),
-           "K = K_PI = 1.79244, the magnitude condition of the whole loop. Read literally, "
-           "G_PI G_PD would carry K_PI K_PD = 3.199; the thesis rightly does not use K_PD again.",
-           tolerance=_tol("1.7924")),
-        _c("twip.eq85", "Eq. (85)", "PI zero in the factored G_PID", 0.01, "",
-           lambda: float(min(abs(np.roots([1.7924, 9.7289, 0.9549])))),
-           "Prints (s + 0,01) but means 0.1: the expanded form printed beside it, "
-           "1.7924 s^2 + 9.7289 s + 0.9549, has zeros at -0.1000 and -5.3277, and Eqs. (80), (83), "
-           "(84) and (89) all have 0.1. Its coefficients are checked as Eqs. (86)-(88).",
-           tolerance=_tol("0.01"), verdict="differs", cause="typo"),
-        _c("twip.eq86", "Eq. (86)", "proportional gain Kp = K (z_c + 0.1)", 9.7289, "",
-           lambda: d().gains[0], "Kp = 9.72890 at full precision.",
-           tolerance=_tol("9.7289", lambda K, zc: K * (zc + PI_ZERO), K="1.7924", zc="5.3277")),
-        _c("twip.eq87", "Eq. (87)", "integral gain Ki = 0.1 K z_c", 0.9549, "1/s",
-           lambda: d().gains[1],
-           "Ki = 0.954966 at full precision, which rounds to 0.9550; the printed 0.9549 is "
-           "1.7924 x 0.1 x 5.3277 = 0.95494, from the rounded K and z_c (inside their rounding).",
-           tolerance=_tol("0.9549", lambda K, zc: K * zc * PI_ZERO, K="1.7924", zc="5.3277")),
-        _c("twip.eq88", "Eq. (88)", "derivative gain Kd = K", 1.7924, "s",
-           lambda: d().gains[2], "Kd = 1.79244.", tolerance=_tol("1.7924")),
-        _c("twip.eq89", "Eq. (89)", "closed-loop gain (s^2 coefficient of the numerator, monic denominator)",
-           2.9772, "",
-           lambda: float(d().closed_loop.num[0][0][0]),
-           "2.97720 with the full-precision controller (the printed, rounded Kd gives 2.97734: the "
-           "gain is 0.8401 Kd/(0.8401 Kd - 1), a small difference in the denominator). It is also the "
-           "step response's jump at t = 0+: the improper PID on a relative-degree-one plant makes the "
-           "loop biproper. " + pid_loop_note,
-           tolerance=_tol("2.9772")),
-        _c("twip.eq89.zeros", "Eq. (89)", "closed-loop zeros (at s = -5.3277 and s = -0.1)",
-           [5.3277, 0.1], "",
-           lambda: sorted((float(-z.real) for z in np.roots(d().closed_loop.num[0][0])), reverse=True),
-           "The controller's zeros, as expected of unity feedback.", tolerance=_tol("5.3277")),
-        _c("twip.eq89.s1", "Eq. (89)", "closed-loop denominator, coefficient of s", 16.16, "1/s",
-           lambda: float(d().closed_loop.den[0][0][1]),
-           "0.8401 Kp/(0.8401 Kd - 1) = 16.1595 at full precision (16.1606 with the printed gains).", tolerance=_tol("16.16")),
-        _c("twip.eq89.s0", "Eq. (89)", "closed-loop denominator, constant term", 182.4, "1/s^2",
-           lambda: float(d().closed_loop.den[0][0][2]),
-           "(91.42 + 0.8401 Ki)/(0.8401 Kd - 1) = 182.352 at full precision (182.364 with the printed gains).", tolerance=_tol("182.4")),
-        _c("twip.eq89.stable", "Eq. (89)", "the continuous PID loop is stable", True, "",
-           lambda: loop_check("published").stable,
-           "Stable, poles -8.080 +- j10.820, but only because 0.8401 Kd = 1.506 > 1 flips the sign of "
-           "the leading coefficient: the characteristic polynomial (1 - 0.8401 Kd) s^2 - 0.8401 Kp s "
-           "- (91.42 + 0.8401 Ki) has its other two coefficients negative for any positive gains. "
-           "A derivative filter Kd s/(tau s + 1), however fast, makes the loop unstable (a real pole "
-           "near +(0.8401 Kd - 1)/tau, +5082 for tau = 0.1 ms)."),
-        # ---------------------------------------------------------------- requirements
-        _c("twip.s53.settling", "Section 5.3",
-           "the design meets settling time <= 0.5 s (2 % band about the reference)", True, "",
-           lambda: loop_check("published").meets_settling,
-           "No: the response of Eq. (89) jumps to 2.977 at t = 0+ and decays to its final value "
-           "0.0087, so it never enters the 2 % band about the reference 1 (settling time inf); "
-           "even about its own final value it settles (2 %) only at 1.19 s. The design pole method "
-           "ignores the closed-loop zeros and this feedthrough.",
-           verdict="differs", cause="method"),
-        _c("twip.s53.overshoot", "Section 5.3", "the design meets overshoot <= 10 %", True, "",
-           lambda: loop_check("published").meets_overshoot,
-           "No: the peak is the jump at t = 0+, y = 2.977, an overshoot of 197.7 %; the poles alone "
-           "(zeta = 0.598) would give about 9.6 %.",
-           verdict="differs", cause="method"),
-        _c("twip.s53.steady_state_error", "Section 5.3", "the design meets steady-state error < 2 %", True, "",
-           lambda: loop_check("published").meets_steady_state_error,
-           "No: e_ss = 0.9913 (99.1 %). The PI's pole at s = 0 cancels the plant's zero at s = 0, so "
-           "the loop has no integrator left: L(0) = 0.8401 Ki/91.42 = 0.0088 and the closed loop's DC "
-           "gain T(0) = L(0)/(1 + L(0)) = 0.0087 (Eq. (89) at s = 0: 2.9772 x 0.53277/182.4). Zero "
-           "error to a step would need a second integrator.",
-           verdict="differs", cause="method"),
-        _c("twip.s532.pd_step", "Section 5.3.2",
-           "the PD loop's step response (Fig. 30) has settled within 0.5 s", True, "",
-           lambda: pd_loop_settling() <= SETTLING_TIME,
-           "It jumps to 3.003 at t = 0+ (the 'peak at the start' the text sees) and decays to 0, not "
-           "to the reference: with the poles exactly at P_d it is within 0.02 of its final value "
-           "only after 0.61 s (0.37 s if the band is 2 % of the initial jump).",
-           verdict="differs", cause="method"),
-        # ---------------------------------------------------------------- the thesis's scripts
-        _c("twip.apendice7", "Apêndice VII", "PD zero from the function zeroCompensador as printed",
-           5.3277, "",
-           lambda: zero_compensador_as_printed(_plant("published"), d().pd),
-           "The function mixes MATLAB's atan (radians) with 180 and tand (degrees): as printed it gives "
-           "theta = 1.81 deg and z_c = 353.2. With atand it gives 103.757 deg and 5.3277, the "
-           "printed results.",
-           tolerance=_tol("5.3277"), verdict="differs", cause="typo"),
-        _c("twip.apendice4.k", "Apêndice IV", "the PID gain quoted in the script's comment", 2.7949, "",
-           lambda: d().k_pi,
-           "The comment (also in Apêndice X) says 'O ganho encontrado foi K = 2.7949'; the script's own "
-           "K line and Eq. (82) give 1.7924.",
-           tolerance=_tol("2.7949"), verdict="differs", cause="inconsistent-data"),
+        claim("twip.eq84", "Eq. (84)", "overall gain K of G_PID = K (s + 0.1)(s + 5.3277)/s",
+              EQ82_PID_GAIN.value, "",
+              lambda: rl.gain_for_point(G() * rl.pid_from_zeros(d().zc, PI_ZERO, 1.0), d().pd),
+              "K = K_PI = 1.79244, the magnitude condition of the whole loop. Read literally, "
+              "G_PI G_PD would carry K_PI K_PD = 3.199; the thesis rightly does not use K_PD again.",
+              tolerance=printed_tol(EQ82_PID_GAIN.text)),
+        claim("twip.eq85", "Eq. (85)", "PI zero in the factored G_PID", EQ85_PI_ZERO.value, "",
+              lambda: float(min(abs(np.roots([PRINTED_GAINS[2], PRINTED_GAINS[0], PRINTED_GAINS[1]])))),
+              "Prints (s + 0,01) but means 0.1: the expanded form printed beside it, "
+              "1.7924 s^2 + 9.7289 s + 0.9549, has zeros at -0.1000 and -5.3277, and Eqs. (80), (83), "
+              "(84) and (89) all have 0.1. Its coefficients are checked as Eqs. (86)-(88).",
+              tolerance=printed_tol(EQ85_PI_ZERO.text), verdict="differs", cause="typo"),
+        claim("twip.eq86", "Eq. (86)", "proportional gain Kp = K (z_c + 0.1)", PRINTED_GAINS[0], "",
+              lambda: d().gains[0], "Kp = 9.72890 at full precision.",
+              tolerance=printed_tol(EQS86_88_PID_GAINS.text[0], lambda K, zc: K * (zc + PI_ZERO),
+                                    K=EQ82_PID_GAIN.text, zc=EQ74_PD_ZERO.text)),
+        claim("twip.eq87", "Eq. (87)", "integral gain Ki = 0.1 K z_c", PRINTED_GAINS[1], "1/s",
+              lambda: d().gains[1],
+              "Ki = 0.954966 at full precision, which rounds to 0.9550; the printed 0.9549 is "
+              "1.7924 x 0.1 x 5.3277 = 0.95494, from the rounded K and z_c (inside their rounding).",
+              tolerance=printed_tol(EQS86_88_PID_GAINS.text[1], lambda K, zc: K * zc * PI_ZERO,
+                                    K=EQ82_PID_GAIN.text, zc=EQ74_PD_ZERO.text)),
+        claim("twip.eq88", "Eq. (88)", "derivative gain Kd = K", PRINTED_GAINS[2], "s",
+              lambda: d().gains[2], "Kd = 1.79244.", tolerance=printed_tol(EQS86_88_PID_GAINS.text[2])),
+        claim("twip.eq89", "Eq. (89)", "closed-loop gain (s^2 coefficient of the numerator, monic denominator)",
+              EQ89_CLOSED_LOOP.value[0], "",
+              lambda: float(_polynomials(d().closed_loop)[0][0]),
+              "2.97720 with the full-precision controller (the printed, rounded Kd gives 2.97734: the "
+              "gain is 0.8401 Kd/(0.8401 Kd - 1), a small difference in the denominator). It is also the "
+              "step response's jump at t = 0+: the improper PID on a relative-degree-one plant makes the "
+              "loop biproper. " + pid_loop_note,
+              tolerance=printed_tol(EQ89_CLOSED_LOOP.text[0])),
+        claim("twip.eq89.zeros", "Eq. (89)", "closed-loop zeros (at s = -5.3277 and s = -0.1)",
+              [EQ74_PD_ZERO.value, EQ80_PI_ZERO.value], "",
+              lambda: sorted((float(-z.real) for z in np.roots(_polynomials(d().closed_loop)[0])),
+                             reverse=True),
+              "The controller's zeros, as expected of unity feedback.",
+              tolerance=printed_tol(EQ74_PD_ZERO.text)),
+        claim("twip.eq89.s1", "Eq. (89)", "closed-loop denominator, coefficient of s",
+              EQ89_CLOSED_LOOP.value[1], "1/s",
+              lambda: float(_polynomials(d().closed_loop)[1][1]),
+              "0.8401 Kp/(0.8401 Kd - 1) = 16.1595 at full precision (16.1606 with the printed gains).",
+              tolerance=printed_tol(EQ89_CLOSED_LOOP.text[1])),
+        claim("twip.eq89.s0", "Eq. (89)", "closed-loop denominator, constant term",
+              EQ89_CLOSED_LOOP.value[2], "1/s^2",
+              lambda: float(_polynomials(d().closed_loop)[1][2]),
+              "(91.42 + 0.8401 Ki)/(0.8401 Kd - 1) = 182.352 at full precision (182.364 with the printed "
+              "gains).",
+              tolerance=printed_tol(EQ89_CLOSED_LOOP.text[2])),
+        claim("twip.eq89.stable", "Eq. (89)", "the continuous PID loop is stable", True, "",
+              lambda: loop_check("published").stable,
+              "Stable, poles -8.080 +- j10.820, but only because 0.8401 Kd = 1.506 > 1 flips the sign of "
+              "the leading coefficient: the characteristic polynomial (1 - 0.8401 Kd) s^2 - 0.8401 Kp s "
+              "- (91.42 + 0.8401 Ki) has its other two coefficients negative for any positive gains. "
+              "A derivative filter Kd s/(tau s + 1), however fast, makes the loop unstable (a real pole "
+              "near +(0.8401 Kd - 1)/tau, +5082 for tau = 0.1 ms)."),
     ]
-    out += _corrected_claims()
     return out
 
 
-def _corrected_claims() -> list[Claim]:
-    def check() -> LoopCheck:
-        return loop_check("corrected")
-
-    why = ("On the corrected plant -0.3869 s/(s^2 - 42.10), 0.3869 Kd = 0.693 < 1: the leading "
-           "coefficient of (1 - 0.3869 Kd) s^2 - 0.3869 Kp s - (42.10 + 0.3869 Ki) stays positive "
-           "while the others are negative, so one closed-loop pole is at +19.41.")
-    printed_poles = sorted((complex(p) for p in np.roots([1.0, 16.16, 182.4])), key=lambda c: -c.imag)
-    diverges = "The loop is unstable: the step response jumps to -2.26 and diverges (-3.5e4 at 0.5 s). "
-    return [
-        _c("twip.eq89.corrected", "Eq. (89)",
-           "closed-loop poles with the printed Kp, Ki, Kd on the corrected plant",
-           printed_poles, "rad/s",
-           lambda: list(check().poles),
-           "The printed poles are the roots of s^2 + 16.16 s + 182.4. " + why,
-           tolerance=_tol("16.16"), verdict="differs", cause="model"),
-        _c("twip.eq89.stable.corrected", "Eq. (89)",
-           "the printed PID stabilizes the corrected plant", True, "",
-           lambda: check().stable, why, verdict="differs", cause="model"),
-        _c("twip.s53.overshoot.corrected", "Section 5.3",
-           "on the corrected plant, the printed PID meets overshoot <= 10 %", True, "",
-           lambda: check().meets_overshoot,
-           diverges + "(The overshoot metric alone would read 0 %: the divergence is downwards.)",
-           verdict="differs", cause="model"),
-        _c("twip.s53.settling.corrected", "Section 5.3",
-           "on the corrected plant, the printed PID meets settling time <= 0.5 s", True, "",
-           lambda: check().meets_settling, diverges + "It never settles.",
-           verdict="differs", cause="model"),
-        _c("twip.s53.steady_state_error.corrected", "Section 5.3",
-           "on the corrected plant, the printed PID meets steady-state error < 2 %", True, "",
-           lambda: check().meets_steady_state_error,
-           diverges + "There is no steady state; were it stabilized, the DC gain would again be "
-           "0.0087 (G(s) ~ 0.00919 s at low frequency on every version of the plant).",
-           verdict="differs", cause="model"),
-    ]
-
-
 def claims() -> list[Claim]:
-    """Section 5.3's claims (teles2019's rltool claims, prop.s34.* and prop.s41.*, live in
-    :mod:`coursekit.claimsets.propeller`)."""
+    """Eqs. (66)-(89) (the requirements, scripts and corrected-plant claims of Section 5.3 are
+    in :mod:`coursekit.claimsets.rootlocus_results`; teles2019's rltool claims, prop.s34.* and
+    prop.s41.*, in :mod:`coursekit.claimsets.propeller_tuning`)."""
     return _cintra_claims()

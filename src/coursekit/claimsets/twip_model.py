@@ -24,6 +24,7 @@ from coursekit.claims import Claim, Tolerance
 from coursekit.plants import ROBOT
 from coursekit.models import inertia, twip
 from coursekit.params import TwoWheeledPendulumParams
+from coursekit.sources import cintra2021 as cintra
 
 _WHAT: dict[int, str] = {
     5: "motor torque proportional to armature current",
@@ -263,8 +264,8 @@ def _published_compact_values() -> dict[str, float]:
 
 
 def _gain_and_pole2(version: str) -> list[float]:
-    G = ROBOT.transfer_function(version)
-    return [float(G.num[0][0][0]), float(G.den[0][0][2])]
+    num, den = control.tfdata(ROBOT.transfer_function(version))
+    return [float(num[0][0][0]), float(den[0][0][2])]
 
 
 def _numeric_claims() -> list[Claim]:
@@ -274,7 +275,7 @@ def _numeric_claims() -> list[Claim]:
             source="cintra2021",
             where="Eq. (64)",
             quantity="coefficients of -(C + D) R s / ((A - E) s^2 - B) with Table 3",
-            published=[-0.003447, 0.004103, -0.3751],
+            published=list(cintra.EQ64_UNNORMALIZED.value),
             unit="",
             recompute=lambda: [_published_compact_values()[k] for k in ("num", "den2", "den0")],
             tolerance=Tolerance(rel=5e-4),
@@ -287,7 +288,7 @@ def _numeric_claims() -> list[Claim]:
             source="cintra2021",
             where="Eq. (64)",
             quantity="gain and constant term of G(s) = b s / (s^2 + a0), normalised",
-            published=[-0.8401, -91.4209],
+            published=list(cintra.EQ64_PLANT.value),
             unit="",
             recompute=lambda: _gain_and_pole2("published"),
             tolerance=Tolerance(rel=5e-4),
@@ -300,7 +301,7 @@ def _numeric_claims() -> list[Claim]:
             source="cintra2021",
             where="Eq. (64)",
             quantity="G(s) with Eq. (58)'s sign corrected (gain, constant term)",
-            published=[-0.8401, -91.4209],
+            published=list(cintra.EQ64_PLANT.value),
             unit="",
             recompute=lambda: _gain_and_pole2("sign-corrected"),
             tolerance=Tolerance(rel=5e-4),
@@ -314,7 +315,7 @@ def _numeric_claims() -> list[Claim]:
             source="cintra2021",
             where="Eq. (64)",
             quantity="G(s) with the sign, the stepper's chassis-relative input and J_p corrected",
-            published=[-0.8401, -91.4209],
+            published=list(cintra.EQ64_PLANT.value),
             unit="",
             recompute=lambda: _gain_and_pole2("corrected"),
             tolerance=Tolerance(rel=5e-4),
@@ -329,7 +330,7 @@ def _numeric_claims() -> list[Claim]:
             source="cintra2021",
             where="Eq. (65)",
             quantity="poles of G(s) in the factorised form",
-            published=[9.991, -9.151],
+            published=list(cintra.EQ65_FACTORS.value),
             unit="rad/s",
             recompute=lambda: sorted((float(p.real) for p in control.poles(ROBOT.transfer_function("published"))),
                                      reverse=True),
@@ -344,7 +345,7 @@ def _numeric_claims() -> list[Claim]:
             source="cintra2021",
             where="Eq. (65)",
             quantity="poles of G/(1 + G), unity negative feedback",
-            published=[9.991, -9.151],
+            published=list(cintra.EQ65_FACTORS.value),
             unit="rad/s",
             recompute=lambda: sorted((float(p.real) for p in control.poles(
                 control.feedback(ROBOT.transfer_function("published"), 1))), reverse=True),
@@ -397,7 +398,7 @@ def _numeric_claims() -> list[Claim]:
             source="cintra2021",
             where="Section 4.5",
             quantity="linear model valid for |theta_p| <= 10 deg (within 5 % over 0.3 s)",
-            published=10.0,
+            published=cintra.SECTION_4_5_LINEAR_RANGE.value,
             unit="deg",
             recompute=_largest_valid_tilt,
             compare=lambda published, recomputed: bool(recomputed >= published),  # type: ignore[operator]

@@ -13,4 +13,6 @@
 :mod:`coursekit.design.frequency`         stability margins, PID by frequency response
 :mod:`coursekit.design.leadlag`           the lead-lag compensator, lead-lag by pole placement
 :mod:`coursekit.design.state_feedback`    controllability, Ackermann, reference gain, integral action
+:mod:`coursekit.design.explorer`          the root-locus explorer's pure update (one slider move) on a plant model
+:mod:`coursekit.design.explorer_locus`    its loop polynomials, adaptive gain grid and requirement region
 """

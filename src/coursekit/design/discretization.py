@@ -42,6 +42,7 @@ from typing import Any
 import sympy as sp
 
 from coursekit.design.pid import pid_coefficients
+from coursekit.sources import cintra2021 as cintra
 
 __all__ = [
     "DifferenceEquationDerivation",
@@ -275,11 +276,11 @@ def thesis_equations() -> dict[str, Any]:
 
 
 #: cintra2021 Eq. (102): the printed coefficients for T = 5 ms.
-THESIS_EQ102 = {"a": 368.22, "b": -726.7, "c": 358.49}
+THESIS_EQ102: dict[str, float] = dict(zip("abc", cintra.EQ102_COEFFICIENTS.value))
 #: cintra2021 Eqs. (86)-(88): the printed PID gains.
-THESIS_GAINS = {"kp": 9.7289, "ki": 0.9549, "kd": 1.7924}
-#: The sample time cintra2021 uses in Eq. (102) and in the firmware, s.
-THESIS_SAMPLE_TIME = 0.005
+THESIS_GAINS: dict[str, float] = dict(zip(("kp", "ki", "kd"), cintra.EQS86_88_PID_GAINS.value))
+#: The sample time cintra2021 uses in Eq. (102) and in the firmware, s (Section 5.4).
+THESIS_SAMPLE_TIME: float = cintra.SECTION_5_4_SAMPLE_TIME.value
 
 
 def _decimals(x: float) -> int:

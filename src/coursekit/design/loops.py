@@ -17,7 +17,7 @@ Section 3.7, pole cancellation
 Section 3.9, lead-lag by pole          :mod:`coursekit.design.leadlag`
 placement
 Section 3.10, state feedback           :mod:`coursekit.design.state_feedback`
-Section 4, results                     :mod:`coursekit.propeller_tuning_study` (the step
+Section 4, results                     :mod:`coursekit.studies.propeller_tuning` (the step
                                        metrics, the report's designs and the course's)
 =====================================  ==========================================
 

@@ -112,8 +112,9 @@ def _tf(sys: object, name: str = "sys") -> control.TransferFunction:
 
 
 def _coeffs(sys: control.TransferFunction, name: str) -> tuple[np.ndarray, np.ndarray]:
-    num = np.trim_zeros(np.atleast_1d(np.asarray(sys.num[0][0], dtype=float)), "f")
-    den = np.trim_zeros(np.atleast_1d(np.asarray(sys.den[0][0], dtype=float)), "f")
+    nums, dens = control.tfdata(sys)
+    num = np.trim_zeros(np.atleast_1d(np.asarray(nums[0][0], dtype=float)), "f")
+    den = np.trim_zeros(np.atleast_1d(np.asarray(dens[0][0], dtype=float)), "f")
     if num.size == 0:
         raise ValueError(f"{name} is identically zero: it has no root locus")
     if den.size == 0:
@@ -448,5 +449,6 @@ def closed_loop(plant: object, controller: object, sign: int = -1) -> control.Tr
 def closed_loop_poles(plant: object, controller: object, sign: int = -1) -> np.ndarray:
     """Poles of :func:`closed_loop`, sorted by decreasing real part."""
     T = closed_loop(plant, controller, sign)
-    poles = np.roots(np.trim_zeros(np.asarray(T.den[0][0], dtype=float), "f"))
+    _, dens = control.tfdata(T)
+    poles = np.roots(np.trim_zeros(np.asarray(dens[0][0], dtype=float), "f"))
     return np.array(sorted(poles, key=lambda c: (-c.real, -c.imag)))

@@ -15,16 +15,19 @@ from dataclasses import dataclass
 
 from coursekit import validators
 from coursekit.design.pid import PID
+from coursekit.sources import teles2019 as teles
 
 __all__ = ["ZN_ULTIMATE_GAIN_TABLE", "ZieglerNicholsGains", "ziegler_nichols"]
 
 
+_KP_P, _KP_PI, _KP_PID, _TI_PI, _TI_PID, _TD_PID = teles.TABLE2_ZIEGLER_NICHOLS.value
+
 #: Ziegler-Nichols ultimate-gain rules (Ogata, Table 8-2; teles2019 Table 2):
 #: kind -> (Kp / Kcr, Ti / Pcr, Td / Pcr).
 ZN_ULTIMATE_GAIN_TABLE: dict[str, tuple[float, float, float]] = {
-    "P": (0.5, math.inf, 0.0),
-    "PI": (0.45, 1.0 / 1.2, 0.0),
-    "PID": (0.6, 0.5, 0.125),
+    "P": (_KP_P, math.inf, 0.0),
+    "PI": (_KP_PI, _TI_PI, 0.0),
+    "PID": (_KP_PID, _TI_PID, _TD_PID),
 }
 
 

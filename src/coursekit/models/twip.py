@@ -29,6 +29,14 @@ the chassis, ``phi = theta_r - theta_p``. The thesis's transfer function (61)
 takes the absolute wheel rate ``theta_r'`` as the input. Both are available:
 ``input_reference="ground"`` (the thesis's assumption) or ``"chassis"`` (what
 the hardware imposes).
+
+This module is over 500 lines because the printed transcriptions
+(:data:`PUBLISHED`), the derivation steps (:data:`STEPS`) and the models built
+from them (:func:`transfer_function`, :func:`equations_of_motion`) are written
+in one SymPy vocabulary (the symbols defined at the top) for Chapter 4's
+Eqs. (5)-(61), and chapters 2-4 read them as one module; splitting it
+would separate each printed equation from the symbols and the step it is
+checked against.
 """
 
 from __future__ import annotations
@@ -42,6 +50,7 @@ import sympy as sp
 
 from coursekit.models.symbolic import equivalent, laplace_of_equation, residual
 from coursekit.params import TwoWheeledPendulumParams
+from coursekit.sources import cintra2021
 
 __all__ = [
     "CHAPTER4_NUMBERS",
@@ -106,6 +115,8 @@ theta_m = sp.Function("theta_m", real=True)(t)
 I_a_t = sp.Function("I_a", real=True)(t)
 T_stall, I_stall, I_noload = sp.symbols("T_r_bloq I_a_bloq I_a_vazio", real=True)
 theta_step, f_con, PPR = sp.symbols("theta_passo f_con PPR", real=True)
+#: Eq. (18)'s step angle of the stepper, 1.8 degrees, as an exact rational (9/5).
+_STEP_ANGLE_DEG = sp.Rational(cintra2021.EQ18_STEP_ANGLE.text)
 
 UNKNOWNS: tuple[sp.Basic, ...] = (
     t, x, theta, theta_r, phi, T_r, x_g, y_g, *FORCES, Theta, X, Theta_r, Phi, T_s, s,
@@ -162,7 +173,7 @@ PUBLISHED: dict[int, sp.Eq] = {
     15: _eq(D1(x), N_g * D1(theta_m) * R),
     16: _eq(D1(theta_m), D1(x) / (R * N_g)),
     17: _eq(sp.Symbol("T_r_motor"), N_g * k_t / R_a * V_a - k_t * k_b / (R_a * R) * D1(x)),
-    18: _eq(PPR, sp.Integer(360) / sp.Rational(18, 10)),
+    18: _eq(PPR, sp.Integer(360) / _STEP_ANGLE_DEG),
     19: _eq(D1(theta_r), theta_step * f_con),
     20: _eq(m_r * D2(x), H_fD - H_D),
     21: _eq(J_r * D2(theta_r), C_D - H_fD * R),
@@ -283,7 +294,7 @@ STEPS: dict[int, Step] = {
     15: _principle(_ideal_gear_speed),
     16: lambda e: _solve_for(e[15], D1(theta_m)),
     17: lambda e: sp.Eq(e[11].lhs, sp.expand(e[11].rhs.subs(D1(theta_m), _solve_for(e[15], D1(theta_m)).rhs))),
-    18: _principle(lambda: sp.Eq(PPR, sp.Integer(360) / sp.Rational(18, 10))),
+    18: _principle(lambda: sp.Eq(PPR, sp.Integer(360) / _STEP_ANGLE_DEG)),
     # a stepper advances theta_step per pulse, f_con pulses per second: the rotor's rate
     # *relative to its stator* (see twip.eq19.frame for which body that is)
     19: _principle(lambda: sp.Eq(D1(theta_r), theta_step * f_con)),

@@ -26,6 +26,7 @@ import sympy as sp
 from coursekit.models import propeller as model
 from coursekit.params import TELES2019_PRINTED_PLANT, PropellerPendulumParams
 from coursekit.plants.base import ExplorerPreset, Plant, Signal, register
+from coursekit.sources import teles2019 as teles
 
 __all__ = ["PROPELLER", "PropellerPlant", "VERSIONS"]
 
@@ -37,7 +38,8 @@ VERSIONS: dict[str, str] = {
 #: teles2019 Section 4.1: what its rltool PID achieved (overshoot 5.7 %, settling 2.98 s);
 #: the report's requirements are overshoot below 40 % and settling within 4 s. The report
 #: prints no gains (claim prop.s34.gains).
-_REPORT_RESULT = {"overshoot_pct": 5.7, "settling_time": 2.98}
+_REPORT_RESULT = {"overshoot_pct": teles.SECTION_4_1_OVERSHOOT.value,
+                  "settling_time": teles.SECTION_4_1_SETTLING_TIME.value}
 #: A PID found with the explorer (a coarse grid over the two zeros and K) whose step
 #: response has teles2019's reported overshoot and settling time, both measured against
 #: the final value as MATLAB does: 5.68 % and 2.97 s. It is one of many (the two

@@ -36,6 +36,7 @@ from coursekit.models import twip, twip_nonlinear
 from coursekit.models.lti import coefficients
 from coursekit.params import ChassisInertiaFormula, TwoWheeledPendulumParams
 from coursekit.plants.base import ExplorerPreset, Plant, Signal, register
+from coursekit.sources import cintra2021 as cintra
 
 __all__ = ["ROBOT", "RobotPlant", "VERSIONS", "VersionChoice"]
 
@@ -70,8 +71,10 @@ VERSIONS: dict[str, VersionChoice] = {
 
 #: cintra2021 Section 5.3 as printed: requirements, PD zero Eq. (74), PI zero Eq. (80),
 #: loop gain Eq. (82).
-_THESIS_DESIGN = {"overshoot_pct": 10.0, "settling_time": 0.5, "pd_zero": 5.3277,
-                  "pi_zero": 0.1, "gain": 1.7924}
+_THESIS_DESIGN = {"overshoot_pct": cintra.SECTION_5_3_OVERSHOOT.value,
+                  "settling_time": cintra.SECTION_5_3_SETTLING_TIME.value,
+                  "pd_zero": cintra.EQ74_PD_ZERO.value, "pi_zero": cintra.EQ80_PI_ZERO.value,
+                  "gain": cintra.EQ82_PID_GAIN.value}
 
 
 @lru_cache(maxsize=64)
@@ -94,7 +97,7 @@ class RobotPlant(Plant):
     sign_convention = ("positive tilt leans the chassis towards the direction a positive wheel rate "
                        "drives the robot; the thesis's plant has a negative high-frequency gain, so a "
                        "stabilizing PID with e = r - y needs negative gains (or e = y - r)")
-    default_sample_time = 0.005  # cintra2021 Section 5.4: T_a = 5 ms
+    default_sample_time = cintra.SECTION_5_4_SAMPLE_TIME.value  # cintra2021 Section 5.4: T_a = 5 ms
     default_version = "published"
 
     def __init__(self, params: TwoWheeledPendulumParams | None = None) -> None:

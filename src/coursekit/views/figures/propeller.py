@@ -1,6 +1,6 @@
 """Chapter 8's tables and figures (and chapter 7's): the propeller pendulum's tuning methods.
 
-The data come from :mod:`coursekit.propeller_tuning_study` and
+The data come from :mod:`coursekit.studies.propeller_tuning` and
 :mod:`coursekit.design`; this module only lays them out. Tables are
 :class:`coursekit.views.tables.Table` (plain text for nbval, HTML for the book);
 figures are matplotlib (imported only when a figure is drawn).
@@ -18,7 +18,7 @@ import numpy as np
 from coursekit import validators
 from coursekit.design.loops import as_lti, as_siso_tf
 from coursekit.design.stability import proportional_loop
-from coursekit.propeller_tuning_study import (
+from coursekit.studies.propeller_tuning import (
     REQUIREMENT,
     Requirement,
     damping_variants,
@@ -43,7 +43,7 @@ __all__ = [
 # --------------------------------------------------------------------------------------
 def method_table(plant: object = None, requirement: Requirement = REQUIREMENT,
                  plant_label: str = "G(s) as printed") -> Table:
-    """Every design of :func:`coursekit.propeller_tuning_study.designs` with its step metrics."""
+    """Every design of :func:`coursekit.studies.propeller_tuning.designs` with its step metrics."""
 
     def num(v: float) -> str:
         return "0" if abs(v) < 1e-9 else f"{v:.3g}"
@@ -69,7 +69,7 @@ def method_table(plant: object = None, requirement: Requirement = REQUIREMENT,
 
 
 def robustness_table(requirement: Requirement = REQUIREMENT) -> Table:
-    """:func:`coursekit.propeller_tuning_study.robustness`: the course's designs on the identified plant."""
+    """:func:`coursekit.studies.propeller_tuning.robustness`: the course's designs on the identified plant."""
     rows = [[c.method, c.design, f"{c.printed.overshoot_pct:.3g}", f"{c.printed.settling_time:.3g}",
              f"{c.identified.overshoot_pct:.3g}", f"{c.identified.settling_time:.3g}", "yes" if c.meets else "no"]
             for c in robustness(requirement)]
@@ -79,7 +79,7 @@ def robustness_table(requirement: Requirement = REQUIREMENT) -> Table:
 
 
 def damping_variants_table() -> Table:
-    """:func:`coursekit.propeller_tuning_study.damping_variants`: one plant, four damping coefficients."""
+    """:func:`coursekit.studies.propeller_tuning.damping_variants`: one plant, four damping coefficients."""
     b0, a0, variants = damping_variants()
     rows = [[v.where, f"{v.a1:.4g}", f"{v.zeta:.4g}", f"{v.pole.real:.4g} ± j{abs(v.pole.imag):.4g}",
              f"{v.open_loop.overshoot_pct:.3g}", f"{v.open_loop.settling_time:.3g}"] for v in variants]
@@ -103,7 +103,7 @@ def step_figure(loops: Mapping[str, object], t_final: float = 8.0, requirement: 
     """Unit-step responses of LTI systems (closed loops by default), with the requirement's limits.
 
     Each loop is drawn at 4001 times from 0 to ``t_final`` with
-    :func:`coursekit.propeller_tuning_study.step_samples`. ``requirement=None``
+    :func:`coursekit.studies.propeller_tuning.step_samples`. ``requirement=None``
     and ``reference=None`` leave out the limit lines and the reference line (for
     open-loop or disturbance responses).
     """

@@ -1,8 +1,8 @@
-"""The computation behind one move of a root-locus explorer slider, as a pure function.
+"""The root-locus explorer's pure function, and where it starts on each plant.
 
-The explorers (:mod:`coursekit.widgets` live in JupyterLab, :mod:`coursekit.interactive`
-precomputed for the static book) let a reader place the two zeros and the gain of
-cintra2021's PID (Section 5.3, Eq. (84)),
+The explorers (:mod:`coursekit.views.explorer_live` live in JupyterLab,
+:mod:`coursekit.views.explorer_static` precomputed for the static book) let a reader
+place the two zeros and the gain of cintra2021's PID (Section 5.3, Eq. (84)),
 
 .. math::
 
@@ -17,8 +17,9 @@ shows, as an :class:`ExplorerState`:
   loop shape ``L(s) = (s + z_PD)(s + z_PI) N(s) / (s D(s))``, for ``k`` from 0 to
   large values of one sign (``gain_sign``): the roots of ``s D(s) + k (s + z_PD)(s +
   z_PI) N(s)`` for all gains at once (batched companion-matrix eigenvalues), sorted
-  into continuous branches. The same polynomials as ``control.root_locus_map`` of
-  ``control.tf(loop_num, loop_den)``, so the two agree on the same gains;
+  into continuous branches (:mod:`coursekit.design.explorer_locus`). The same
+  polynomials as ``control.root_locus_map`` of ``control.tf(loop_num, loop_den)``,
+  so the two agree on the same gains;
 * the **design pole** ``design.specs.design_pole(overshoot_pct, settling_time)`` and the
   **requirement region**: damping ratio at least ``zeta_min`` (the overshoot limit)
   and real part at most ``sigma_max = -4/T_s`` (the 2 % settling-time limit);
@@ -32,6 +33,16 @@ shows, as an :class:`ExplorerState`:
   steady-state error, all against the reference 1), plus the exact final value
   ``T(0)`` and the overshoot and settling time measured against that final value
   (the convention of MATLAB's ``stepinfo`` and ``rltool``).
+
+**Which plants.** The explorer works on plant objects, never on names:
+:func:`models` lists the :class:`~coursekit.plants.LinearModel` of every
+registered plant that has an explorer preset
+(:meth:`coursekit.plants.Plant.explorer_models`), and a menu shows each by its
+``label``. :func:`default_ranges` reads the model's
+:class:`~coursekit.plants.ExplorerPreset`: the starting design it gives, or the one
+cintra2021's procedure gives on the model (:func:`thesis_procedure`) when it gives
+none; :func:`state_for` is :func:`update` there. :func:`update` itself takes a
+:class:`~coursekit.plants.LinearModel` or any SISO python-control system.
 
 **Which sign of gain, which rules.** ``gain`` is the controller's ``K``, with its sign
 (cintra2021 uses ``K = +1.7924``). The locus drawn is the one the current gain lies
@@ -71,62 +82,55 @@ from typing import Any
 import control
 import numpy as np
 
-from coursekit import metrics
+from coursekit import metrics, validators
 from coursekit.design import rootlocus, specs
-from coursekit.numerics import cancel_common_roots as _cancel_common_roots
-from coursekit.numerics import closed_loop_characteristic, locus_roots, step_response
-from coursekit.numerics import match_consecutive_rows as _match
-from coursekit.numerics import siso_polynomials as _plant_coefficients
-from coursekit.numerics import sort_branches as _sort_branches
-from coursekit.plants import PROPELLER, ROBOT
+from coursekit.design.explorer_locus import (
+    N_GAINS,
+    in_region,
+    loop_polynomials,
+    plot_scale,
+    reference_gain,
+    sorted_locus,
+)
+from coursekit.numerics import (
+    cancel_common_roots,
+    closed_loop_characteristic,
+    locus_roots,
+    siso_polynomials,
+    step_response,
+)
+from coursekit.plants import LinearModel, all_plants
 
 __all__ = [
-    "PLANT_NAMES",
+    "N_SAMPLES",
     "ExplorerDefaults",
     "ExplorerState",
     "SliderRange",
     "default_ranges",
-    "locus_gain_grid",
-    "loop_polynomials",
-    "plant_choices",
-    "requirement_region",
+    "format_complex",
+    "format_number",
+    "models",
+    "state_for",
+    "thesis_procedure",
     "update",
 ]
 
-#: Display names of the plants the explorers offer, in menu order.
-PLANT_NAMES = (
-    "cintra2021 Eq. (64) (published)",
-    "cintra2021 corrected",
-    "teles2019 G(s) as printed",
-)
-
-#: Number of gains on the locus grid, and the span of the log-spaced grid around the reference gain.
-N_GAINS = 240
-GAIN_DECADES = (-3.0, 3.0)
 #: Samples of the step response.
 N_SAMPLES = 401
 
 
-# ------------------------------------------------------------------ plants and ranges
+# ------------------------------------------------------------------ models and ranges
 
 
-def plant_choices() -> dict[str, control.TransferFunction]:
-    """The plants the explorers offer, by display name (see :data:`PLANT_NAMES`).
+def models() -> list[LinearModel]:
+    """The linear models the explorers offer, in menu order (each shown by its ``label``).
 
-    ``ROBOT.transfer_function("published")`` (cintra2021 Eq. (64)), ``ROBOT.transfer_function("corrected")`` and
-    ``PROPELLER.transfer_function("printed")`` (teles2019). Built once (the robot's plants come
-    from SymPy, which takes a while) and returned as a new dict each call.
+    Every registered plant's :meth:`~coursekit.plants.Plant.explorer_models` (the
+    versions with an :class:`~coursekit.plants.ExplorerPreset`), plants in
+    registration order: cintra2021's published and corrected robot, teles2019's
+    printed propeller plant, then any plant registered later.
     """
-    return dict(_plants())
-
-
-@lru_cache(maxsize=1)
-def _plants() -> tuple[tuple[str, control.TransferFunction], ...]:
-    return (
-        (PLANT_NAMES[0], ROBOT.transfer_function("published")),
-        (PLANT_NAMES[1], ROBOT.transfer_function("corrected")),
-        (PLANT_NAMES[2], PROPELLER.transfer_function("printed")),
-    )
+    return [m for p in all_plants() for m in p.explorer_models()]
 
 
 @dataclass(frozen=True)
@@ -140,12 +144,11 @@ class SliderRange:
     label: str
 
     def __post_init__(self) -> None:
-        for name in ("min", "max", "step", "value"):
-            _finite(name, getattr(self, name))
+        for name in ("min", "max", "value"):
+            validators.finite_number(name, getattr(self, name))
+        validators.positive("step", validators.finite_number("step", self.step))
         if not self.min < self.max:
             raise ValueError(f"min must be below max, got {self.min} and {self.max}")
-        if not self.step > 0:
-            raise ValueError(f"step must be positive, got {self.step}")
         if not self.min <= self.value <= self.max:
             raise ValueError(f"value {self.value} must lie in [{self.min}, {self.max}]")
 
@@ -159,9 +162,9 @@ class SliderRange:
 
 @dataclass(frozen=True)
 class ExplorerDefaults:
-    """Default slider ranges (and starting values) of an explorer on one plant."""
+    """Default slider ranges (and starting values) of an explorer on one linear model."""
 
-    plant_name: str
+    model: LinearModel
     pd_zero: SliderRange
     pi_zero: SliderRange
     gain: SliderRange
@@ -177,87 +180,84 @@ class ExplorerDefaults:
                 "settling_time": self.settling_time.value, "t_final": self.t_final}
 
 
-#: cintra2021 Section 5.3 as printed: requirements (Section 5.3), PD zero Eq. (74),
-#: PI zero Eq. (80), loop gain Eq. (82).
-CINTRA2021_DESIGN = {"overshoot_pct": 10.0, "settling_time": 0.5, "pd_zero": 5.3277,
-                     "pi_zero": 0.1, "gain": 1.7924}
-#: teles2019 Section 4.1: what its rltool PID achieved (overshoot 5.7 %, settling 2.98 s);
-#: the report's requirements are overshoot below 40 % and settling within 4 s. The report
-#: prints no gains (claim prop.s34.gains).
-TELES2019_RESULT = {"overshoot_pct": 5.7, "settling_time": 2.98}
-#: A PID found with this explorer (a coarse grid over the two zeros and K) whose step
-#: response has teles2019's reported overshoot and settling time, both measured against
-#: the final value as MATLAB does: 5.68 % and 2.97 s. It is one of many (the two
-#: numbers do not determine three gains); cintra2021's procedure itself fails on this
-#: plant (:func:`thesis_procedure` puts the PD zero in the right half-plane).
-TELES2019_MATCH = {"pd_zero": 3.4, "pi_zero": 2.5, "gain": 2.0}
+def _explorer_model(model: object) -> LinearModel:
+    """``model`` if it is a :class:`~coursekit.plants.LinearModel` with an explorer preset."""
+    if not isinstance(model, LinearModel) or model.preset is None:
+        offered = ", ".join(repr(m) for m in models())
+        raise ValueError(f"model must be a LinearModel with an explorer preset (one of {offered}), "
+                         f"got {model!r}")
+    return model
 
 
-@lru_cache(maxsize=None)
-def default_ranges(plant_name: str) -> ExplorerDefaults:
-    """Slider ranges and starting values for the explorer on ``plant_name``.
+def default_ranges(model: LinearModel) -> ExplorerDefaults:
+    """Slider ranges and starting values for the explorer on ``model`` (built once per model).
 
-    The published robot plant starts at cintra2021's own design. The corrected robot
-    plant and the propeller start at the design the same procedure gives on them
-    (:func:`thesis_procedure`): PD zero from the angle condition at the design pole,
-    the chosen PI zero, and the gain from the magnitude condition. Each range
-    contains the degenerate positions (a zero at the origin or on a plant pole).
+    From ``model.preset``: the requirements, their slider ranges and the step
+    response's length; the starting PD zero, PI zero and gain as the preset gives
+    them (cintra2021's own design on its published plant, a PID matching
+    teles2019's reported response on the propeller) or, when it gives none, the
+    design the thesis's procedure gives on ``model`` (:func:`thesis_procedure`): PD
+    zero from the angle condition at the design pole, the preset's PI zero, and the
+    gain from the magnitude condition. Each range contains the degenerate positions
+    (a zero at the origin or on a plant pole).
     """
-    if plant_name not in PLANT_NAMES:
-        raise ValueError(f"plant_name must be one of {PLANT_NAMES}, got {plant_name!r}")
-    plant = plant_choices()[plant_name]
-    if plant_name == PLANT_NAMES[0]:
-        start = dict(CINTRA2021_DESIGN)
-        source = "cintra2021 Section 5.3 as printed: Eqs. (74), (80) and (82)"
-        os_rng, ts_rng, t_final = (1.0, 30.0, 0.5), (0.1, 2.0, 0.05), 2.0
-    elif plant_name == PLANT_NAMES[1]:
-        spec = {k: CINTRA2021_DESIGN[k] for k in ("overshoot_pct", "settling_time")}
-        start = {**spec, **thesis_procedure(plant, pi_zero=CINTRA2021_DESIGN["pi_zero"], **spec)}
-        source = ("cintra2021's procedure and requirements (10 % overshoot, 0.5 s) "
-                  "applied to the corrected plant")
-        os_rng, ts_rng, t_final = (1.0, 30.0, 0.5), (0.1, 2.0, 0.05), 2.0
+    return _default_ranges(_explorer_model(model))
+
+
+@lru_cache(maxsize=64)
+def _default_ranges(model: LinearModel) -> ExplorerDefaults:
+    preset = model.preset
+    assert preset is not None
+    spec = {"overshoot_pct": preset.overshoot_pct, "settling_time": preset.settling_time}
+    if preset.start is None:
+        start = {**spec, **thesis_procedure(model, pi_zero=preset.pi_zero, **spec)}
     else:
-        start = {**TELES2019_RESULT, **TELES2019_MATCH}
-        source = ("a PID found with this explorer that reproduces the overshoot (5.7 %) and "
-                  "settling time (2.98 s) teles2019 reports from rltool (the report prints no gains)")
-        os_rng, ts_rng, t_final = (1.0, 40.0, 0.1), (0.5, 6.0, 0.02), 6.0
-    poles = np.roots(_plant_coefficients(plant)[1])
+        start = {**spec, **{k: float(preset.start[k]) for k in ("pd_zero", "pi_zero", "gain")}}
+    os_rng, ts_rng = preset.overshoot_range, preset.settling_range
+    poles = np.roots(siso_polynomials(model.tf)[1])
     reach = max(20.0, 2.0 * float(np.max(np.abs(poles))) if poles.size else 20.0)
     reach = float(math.ceil(max(reach, 2.0 * abs(start["pd_zero"])) / 5.0) * 5.0)
     k0 = abs(start["gain"])
     return ExplorerDefaults(
-        plant_name=plant_name,
+        model=model,
         pd_zero=SliderRange(-reach, reach, 0.01, round(start["pd_zero"], 4),
                             "PD zero z_PD (zero at s = -z_PD)"),
         pi_zero=SliderRange(-2.0, max(2.0, float(math.ceil(2.0 * start["pi_zero"]))), 0.01,
                             round(start["pi_zero"], 4), "PI zero z_PI (zero at s = -z_PI)"),
-        gain=SliderRange(0.0, _nice_ceiling(4.0 * k0), _nice_step(4.0 * k0), round(start["gain"], 4),
-                         "loop gain K (= K_d)"),
+        gain=SliderRange(0.0, _nice_ceiling(4.0 * k0), _nice_ceiling(4.0 * k0) / 1000.0,
+                         round(start["gain"], 4), "loop gain K (= K_d)"),
         overshoot_pct=SliderRange(os_rng[0], os_rng[1], os_rng[2], start["overshoot_pct"],
                                   "maximum overshoot (%)"),
         settling_time=SliderRange(ts_rng[0], ts_rng[1], ts_rng[2], start["settling_time"],
                                   "settling time, 2 % (s)"),
-        t_final=t_final,
-        source=source,
+        t_final=preset.t_final,
+        source=preset.source,
     )
 
 
-def thesis_procedure(plant: control.TransferFunction, *, overshoot_pct: float,
+def _system(plant: object) -> object:
+    """A :class:`~coursekit.plants.LinearModel`'s transfer function; anything else as given."""
+    return plant.tf if isinstance(plant, LinearModel) else plant
+
+
+def thesis_procedure(plant: LinearModel | control.LTI, *, overshoot_pct: float,
                      settling_time: float, pi_zero: float) -> dict[str, float]:
     """cintra2021's Section 5.3 procedure on ``plant``: PD zero, PI zero and gain.
 
-    The design pole from the requirements; the PD zero that supplies the angle
+    ``plant``: a :class:`~coursekit.plants.LinearModel` or a SISO system. The
+    design pole from the requirements; the PD zero that supplies the angle
     deficiency of ``G(s)`` there (with the rules for ``K > 0``: positive-feedback
     rules when the plant's gain is negative); the PI zero as given; the gain from
     the magnitude condition on ``G(s)(s + z_PD)(s + z_PI)/s``. Uses
     :mod:`coursekit.design.rootlocus` throughout. Raises :class:`ValueError` (from
     ``zero_for_angle``) if no real zero can supply the angle.
     """
+    system = _system(plant)
     pole = complex(specs.design_pole(overshoot_pct, settling_time))
-    rules = rootlocus.rule_sign(plant, controller_gain=1.0)  # K > 0, negative feedback
-    theta = rootlocus.angle_deficiency(plant, pole, gain_sign=rules)
+    rules = rootlocus.rule_sign(system, controller_gain=1.0)  # K > 0, negative feedback
+    theta = rootlocus.angle_deficiency(system, pole, gain_sign=rules)
     pd_zero = float(rootlocus.zero_for_angle(pole, theta))
-    num, den = _plant_coefficients(plant)
+    num, den = siso_polynomials(system)
     loop = control.tf(*loop_polynomials(num, den, pd_zero, pi_zero))
     gain = float(rootlocus.gain_for_point(loop, pole))
     return {"pd_zero": pd_zero, "pi_zero": float(pi_zero), "gain": abs(gain)}
@@ -273,46 +273,7 @@ def _nice_ceiling(x: float) -> float:
     return 10.0 * mag
 
 
-def _nice_step(span: float) -> float:
-    return _nice_ceiling(span) / 1000.0
-
-
-# ------------------------------------------------------------------- validation
-
-
-from coursekit.metrics import _finite_number  # noqa: E402
-
-_finite = _finite_number  # one validator for numbers, shared with coursekit.metrics
-
-
-def _high_frequency_sign(num: np.ndarray, den: np.ndarray) -> int:
-    """Sign of the ratio of leading coefficients (the sign of the plant's gain)."""
-    return 1 if num[0] * den[0] > 0 else -1
-
-
 # ---------------------------------------------------------------- the computation
-
-
-def loop_polynomials(num: np.ndarray, den: np.ndarray, pd_zero: float,
-                     pi_zero: float) -> tuple[np.ndarray, np.ndarray]:
-    """``L(s) = (s + z_PD)(s + z_PI) N(s) / (s D(s))``, not simplified: ``(loop_num, loop_den)``."""
-    zeros = np.polymul([1.0, pd_zero], [1.0, pi_zero])
-    return np.polymul(zeros, num), np.polymul([1.0, 0.0], den)
-
-
-def requirement_region(overshoot_pct: float, settling_time: float) -> tuple[float, float]:
-    """``(zeta_min, sigma_max)``: poles with damping ratio ``>= zeta_min`` and real part ``<= sigma_max`` meet both requirements."""
-    zeta = float(specs.damping_ratio(overshoot_pct))
-    pole = complex(specs.design_pole(overshoot_pct, settling_time))
-    return zeta, float(pole.real)
-
-
-def in_region(points: np.ndarray, zeta_min: float, sigma_max: float) -> np.ndarray:
-    """Which ``points`` lie in the region (damping ratio ``>= zeta_min``, real part ``<= sigma_max``)."""
-    p = np.asarray(points, dtype=complex)
-    with np.errstate(invalid="ignore"):
-        cos_angle = -p.real / np.abs(p)  # = damping ratio of a pole at p
-        return np.isfinite(p) & (p.real <= sigma_max + 1e-12) & (cos_angle >= zeta_min - 1e-12)
 
 
 @dataclass(frozen=True, eq=False)
@@ -366,118 +327,41 @@ class ExplorerState:
 
     def summary(self) -> str:
         """One line with the numbers a slider label shows."""
-        def f(x: float, unit: str = "", digits: int = 3) -> str:
-            if math.isnan(x):
-                return "n/a"
-            if math.isinf(x):
-                return "never" if unit == " s" else "inf"
-            return f"{x:.{digits}g}{unit}"
+        f = format_number
         status = "stable" if self.stable else ("unstable" if not self.io_stable else "hidden mode")
         return (f"K={self.gain:.4g}: {status}; OS {f(self.overshoot_pct_measured, ' %')}, "
                 f"Ts {f(self.settling_time_measured, ' s')}, e_ss {f(self.steady_state_error)}, "
                 f"angle deficiency {f(self.angle_deficiency_deg, ' deg')}")
 
 
-def _plot_scale(poles: np.ndarray, zeros: np.ndarray, design_pole: complex) -> float:
-    """A length on the s-plane: the largest distance of the poles, zeros and design pole from 0."""
-    pts = np.concatenate([np.asarray(poles, dtype=complex), np.asarray(zeros, dtype=complex),
-                          [design_pole]])
-    pts = pts[np.isfinite(pts)]
-    return float(max(1.0, np.max(np.abs(pts)))) if pts.size else 1.0
-
-
-def locus_gain_grid(loop_num: np.ndarray, loop_den: np.ndarray, gain_sign: int, k_ref: float,
-                    n_gains: int = N_GAINS, scale: float = 1.0) -> np.ndarray:
-    """``n_gains`` gain magnitudes (``0`` first, increasing) for a smooth locus.
-
-    Half of them log-spaced over :data:`GAIN_DECADES` around ``k_ref``; the rest
-    inserted, in up to four rounds, in the intervals where the roots move furthest
-    (more than 2 % of ``scale`` in total), skipping intervals where every root is
-    already far outside the plot (beyond ``20 scale``).
-    """
-    return _refined_locus(loop_num, loop_den, gain_sign, k_ref, n_gains, scale)[0]
-
-
-def _refined_locus(loop_num: np.ndarray, loop_den: np.ndarray, gain_sign: int, k_ref: float,
-                   n_gains: int, scale: float) -> tuple[np.ndarray, np.ndarray]:
-    """:func:`locus_gain_grid` and the sorted locus on it (the roots computed once)."""
-    n_base = max(2, n_gains // 2)
-    grid = np.concatenate([[0.0], k_ref * np.logspace(*GAIN_DECADES, n_base - 1)])
-    with np.errstate(all="ignore"):
-        roots = locus_roots(loop_num, loop_den, gain_sign * grid, sort=False)
-    big = 1e6 * scale
-    for _ in range(4):
-        budget = n_gains - grid.size
-        if budget <= 0:
-            break
-        with np.errstate(all="ignore"):
-            rr = np.where(np.isfinite(roots), roots, big)
-            _best, jump = _match(rr)
-            near = np.min(np.abs(rr), axis=1)
-        on_plot = np.minimum(near[:-1], near[1:]) < 20.0 * scale
-        candidates = np.flatnonzero((jump > 0.02 * scale) & on_plot)
-        if candidates.size == 0:
-            break
-        chosen = candidates[np.argsort(jump[candidates])[::-1][:budget]]
-        lo, hi = grid[chosen], grid[chosen + 1]
-        mid = np.where(lo > 0, np.sqrt(lo * hi), 0.5 * hi)
-        mid = mid[(mid > lo) & (mid < hi)]
-        if mid.size == 0:
-            break
-        with np.errstate(all="ignore"):
-            new_roots = locus_roots(loop_num, loop_den, gain_sign * mid, sort=False)
-        grid = np.concatenate([grid, mid])
-        roots = np.concatenate([roots, new_roots])
-        order = np.argsort(grid, kind="stable")
-        grid, roots = grid[order], roots[order]
-    with np.errstate(all="ignore"):
-        return grid, _sort_branches(roots)
-
-
-def _reference_gain(loop_num: np.ndarray, loop_den: np.ndarray, pole: complex, gain: float) -> float:
-    """A gain scale for the locus grid: the magnitude-condition gain at the design pole."""
-    try:
-        k = abs(float(rootlocus.gain_for_point(control.tf(loop_num, loop_den), pole)))
-    except Exception:  # the design pole on a zero or pole of the loop
-        k = math.nan
-    if not (math.isfinite(k) and k > 0):
-        k = abs(gain) if gain != 0 else 1.0
-    return k
-
-
-def update(plant: Any, pd_zero: float, pi_zero: float, gain: float,
+def update(plant: LinearModel | control.LTI, pd_zero: float, pi_zero: float, gain: float,
            overshoot_pct: float, settling_time: float, gain_sign: int | None = None,
            t_final: float = 2.0, *, n_gains: int = N_GAINS, n_samples: int = N_SAMPLES,
            locus_gains: np.ndarray | None = None) -> ExplorerState:
     """One slider position: locus, design pole and region, closed loop, step metrics.
 
-    ``plant``: a SISO python-control system (or ``(num, den)``). ``pd_zero``,
+    ``plant``: a :class:`~coursekit.plants.LinearModel` (its ``tf``) or a SISO
+    python-control system (or ``(num, den)``). ``pd_zero``,
     ``pi_zero``: the controller's zeros sit at ``-pd_zero`` and ``-pi_zero``.
     ``gain``: the controller's ``K`` (signed). ``overshoot_pct``, ``settling_time``: the
     requirements. ``gain_sign``: which locus to draw (default: the sign of ``gain``).
     ``t_final``: length of the step response (s). ``locus_gains``: gains (of any
     sign) to use instead of the default grid of ``n_gains`` gains.
     """
-    num, den = _plant_coefficients(plant)
-    pd_zero = _finite("pd_zero", pd_zero)
-    pi_zero = _finite("pi_zero", pi_zero)
-    gain = _finite("gain", gain)
-    overshoot_pct = _finite("overshoot_pct", overshoot_pct)
-    settling_time = _finite("settling_time", settling_time)
-    t_final = _finite("t_final", t_final)
-    if settling_time <= 0:
-        raise ValueError(f"settling_time must be positive, got {settling_time}")
-    if t_final <= 0:
-        raise ValueError(f"t_final must be positive, got {t_final}")
+    num, den = siso_polynomials(_system(plant))
+    pd_zero = validators.finite_number("pd_zero", pd_zero)
+    pi_zero = validators.finite_number("pi_zero", pi_zero)
+    gain = validators.finite_number("gain", gain)
+    overshoot_pct = validators.finite_number("overshoot_pct", overshoot_pct)
+    settling_time = validators.finite_number("settling_time", settling_time)
+    t_final = validators.finite_number("t_final", t_final)
+    validators.positive("settling_time", settling_time)
+    validators.positive("t_final", t_final)
     if gain_sign is None:
         gain_sign = -1 if gain < 0 else 1
-    if isinstance(gain_sign, bool) or gain_sign not in (1, -1):
-        raise ValueError(f"gain_sign must be +1 or -1, got {gain_sign!r}")
-    gain_sign = int(gain_sign)
-    if not (isinstance(n_gains, int) and n_gains >= 2):
-        raise ValueError(f"n_gains must be an integer >= 2, got {n_gains!r}")
-    if not (isinstance(n_samples, int) and n_samples >= 2):
-        raise ValueError(f"n_samples must be an integer >= 2, got {n_samples!r}")
+    gain_sign = validators.sign("gain_sign", gain_sign)
+    n_gains = validators.integer("n_gains", n_gains, minimum=2)
+    n_samples = validators.integer("n_samples", n_samples, minimum=2)
     try:
         pole = complex(specs.design_pole(overshoot_pct, settling_time))
         zeta_min = float(specs.damping_ratio(overshoot_pct))
@@ -487,16 +371,17 @@ def update(plant: Any, pd_zero: float, pi_zero: float, gain: float,
     flags: list[str] = []
 
     loop_num, loop_den = loop_polynomials(num, den, pd_zero, pi_zero)
-    rules_sign = gain_sign * _high_frequency_sign(loop_num, loop_den)  # = rootlocus.rule_sign
+    # the sign of the loop's high-frequency gain times gain_sign (= rootlocus.rule_sign)
+    rules_sign = gain_sign * (1 if loop_num[0] * loop_den[0] > 0 else -1)
     open_loop_poles = np.roots(loop_den)
     open_loop_zeros = np.roots(loop_num) if loop_num.size > 1 else np.array([], dtype=complex)
     pid = tuple(float(g) for g in rootlocus.pid_gains(pd_zero, pi_zero, gain))
 
     # --- the locus
     if locus_gains is None:
-        k_ref = _reference_gain(loop_num, loop_den, pole, gain)
-        scale = _plot_scale(open_loop_poles, open_loop_zeros, pole)
-        grid, locus = _refined_locus(loop_num, loop_den, gain_sign, k_ref, n_gains, scale)
+        k_ref = reference_gain(loop_num, loop_den, pole, gain)
+        scale = plot_scale(open_loop_poles, open_loop_zeros, pole)
+        grid, locus = sorted_locus(loop_num, loop_den, gain_sign, k_ref, n_gains, scale)
         locus_gains = gain_sign * grid
     else:
         locus_gains = np.atleast_1d(np.asarray(locus_gains, dtype=float))
@@ -519,7 +404,7 @@ def update(plant: Any, pd_zero: float, pi_zero: float, gain: float,
     # --- the closed loop at the current gain
     with np.errstate(all="ignore"):
         cl_all = locus_roots(loop_num, loop_den, np.array([gain]), sort=False)[0]
-    num_r, den_r, hidden = _cancel_common_roots(loop_num, loop_den)
+    num_r, den_r, hidden = cancel_common_roots(loop_num, loop_den)
     cl_num = gain * num_r
     cl_den = closed_loop_characteristic(num_r, den_r, np.array([gain]))[0]
     io_poles = np.roots(np.trim_zeros(cl_den, "f")) if np.trim_zeros(cl_den, "f").size > 1 \
@@ -534,7 +419,7 @@ def update(plant: Any, pd_zero: float, pi_zero: float, gain: float,
     stable = bool(io_stable and np.all(hidden.real < 0))
     hidden_unstable = hidden[hidden.real >= 0] if hidden.size else hidden
     if hidden.size:
-        where = ", ".join(_fmt_complex(h) for h in hidden)
+        where = ", ".join(format_complex(h) for h in hidden)
         flags.append(f"pole-zero cancellation at s = {where}: a closed-loop pole there is "
                      "hidden from the step response")
     if hidden_unstable.size and io_stable:
@@ -586,15 +471,26 @@ def update(plant: Any, pd_zero: float, pi_zero: float, gain: float,
     )
 
 
-def _fmt_complex(z: complex) -> str:
+def format_number(x: float, unit: str = "", digits: int = 3, never: str = "never") -> str:
+    """``x`` to ``digits`` significant digits and ``unit``; NaN is ``"n/a"``, infinity ``"inf"``
+    (or ``never`` when ``unit`` is ``" s"``: a time that is never reached)."""
+    if math.isnan(x):
+        return "n/a"
+    if math.isinf(x):
+        return never if unit == " s" else "inf"
+    return f"{x:.{digits}g}{unit}"
+
+
+def format_complex(z: complex) -> str:
+    """``z`` in four significant digits, ``a`` or ``a +/- jb`` (the flags' and the live message's format)."""
     z = complex(z)
     if abs(z.imag) < 1e-12 * max(1.0, abs(z.real)):
         return f"{z.real:.4g}"
     return f"{z.real:.4g} {'+' if z.imag >= 0 else '-'} j{abs(z.imag):.4g}"
 
 
-def state_for(plant_name: str, **overrides: Any) -> ExplorerState:
-    """:func:`update` at the default slider values for ``plant_name``, with ``overrides``."""
-    defaults = default_ranges(plant_name)
+def state_for(model: LinearModel, **overrides: Any) -> ExplorerState:
+    """:func:`update` on ``model`` at its default slider values (:func:`default_ranges`), with ``overrides``."""
+    defaults = default_ranges(model)
     kwargs: dict[str, Any] = {**defaults.values(), **overrides}
-    return update(plant_choices()[plant_name], **kwargs)
+    return update(model, **kwargs)

@@ -1,19 +1,23 @@
 """The live root-locus explorer for instructors (JupyterLab, ipywidgets).
 
-:func:`root_locus_explorer` builds sliders for the PD zero, the PI zero, the loop
-gain and the two requirements, and a matplotlib figure (root locus on the left,
-closed-loop step response on the right). Every slider event calls
-:func:`coursekit.explorer.update` (the pure function the tests call) and moves the
-figure's existing artists (``set_data`` / ``set_offsets``) on one persistent
-figure, then redraws it into an :class:`ipywidgets.Image`. That needs no
+:func:`root_locus_explorer` builds, for one linear model (a
+:class:`~coursekit.plants.LinearModel` of :func:`coursekit.design.explorer.models`),
+sliders for the PD zero, the PI zero, the loop gain and the two requirements, and a
+matplotlib figure (root locus on the left, closed-loop step response on the right).
+Every slider event calls :func:`coursekit.design.explorer.update` (the pure function
+the tests call) and moves the figure's existing artists (``set_data`` /
+``set_offsets``) on one persistent figure, then redraws it into an
+:class:`ipywidgets.Image`. That needs no
 interactive matplotlib backend (ipympl is not installed): the figure is drawn by
 Agg, so it works the same under ``%matplotlib inline``.
 
-The robot's explorer has a toggle between cintra2021's published plant (Eq. (64))
-and the course's corrected plant; it keeps the slider values, so toggling shows
-what the thesis's controller does on the corrected plant (a "starting design"
-button resets the sliders to the plant's own design). The propeller has its own
-explorer instance (``plant_name="teles2019 G(s) as printed"``).
+When the model's plant offers more than one model to the explorer
+(:meth:`coursekit.plants.Plant.explorer_models`), the explorer has a toggle between
+them, labelled with their version names: for the robot, cintra2021's published plant
+(Eq. (64)) and the course's corrected plant. It keeps the slider values, so toggling
+shows what the thesis's controller does on the corrected plant (a "starting design"
+button resets the sliders to the model's own design). The propeller offers one model
+and gets no toggle.
 
 No exception escapes a callback: any error is shown in the explorer's message
 line instead (the widget keeps working).
@@ -38,8 +42,9 @@ import numpy as np
 from matplotlib.backends.backend_agg import FigureCanvasAgg
 from matplotlib.figure import Figure
 
-from coursekit import explorer
-from coursekit.explorer import PLANT_NAMES, ExplorerDefaults, ExplorerState
+from coursekit.design import explorer
+from coursekit.design.explorer import ExplorerDefaults, ExplorerState, SliderRange
+from coursekit.plants import LinearModel
 
 __all__ = [
     "ExplorerFigure",
@@ -50,7 +55,6 @@ __all__ = [
 ]
 
 LIVE_ENV = "COURSEKIT_LIVE_WIDGETS"
-TWIP_TOGGLE = {"published (Eq. (64))": PLANT_NAMES[0], "corrected": PLANT_NAMES[1]}
 _DPI = 96
 
 
@@ -89,17 +93,17 @@ def live_kernel() -> bool:
 NOTE = ("The live explorer needs a running Jupyter kernel: open this notebook in\n"
         "JupyterLab (`make lab`). In the book, use the static explorers on this page:\n"
         "every slider position there was computed by the same function,\n"
-        "coursekit.explorer.update.")
+        "coursekit.design.explorer.update.")
 
 
-def live_explorer(plant_name: str = PLANT_NAMES[0]) -> Any:
-    """:func:`root_locus_explorer` in a live kernel; otherwise print :data:`NOTE` and return None."""
+def live_explorer(model: LinearModel) -> Any:
+    """:func:`root_locus_explorer` on ``model`` in a live kernel; otherwise print :data:`NOTE` and return None."""
     if not live_kernel():
         print(NOTE)
         return None
     from IPython.display import display
 
-    box = root_locus_explorer(plant_name)
+    box = root_locus_explorer(model)
     display(box)
     return box
 
@@ -258,12 +262,8 @@ def _xy(points: Any) -> np.ndarray:
 
 def describe(state: ExplorerState) -> str:
     """The numbers of one slider position, in the problem's words (HTML for the message line)."""
-    def f(x: float, unit: str = "", digits: int = 4) -> str:
-        if math.isnan(x):
-            return "n/a"
-        if math.isinf(x):
-            return "never (within the plot)" if unit == " s" else "inf"
-        return f"{x:.{digits}g}{unit}"
+    def f(x: float, unit: str = "") -> str:
+        return explorer.format_number(x, unit, digits=4, never="never (within the plot)")
     kp, ki, kd = state.pid_gains
     lines = [
         f"<b>PID</b> Kp = {kp:.4g}, Ki = {ki:.4g}, Kd = {kd:.4g}; design pole "
@@ -273,7 +273,7 @@ def describe(state: ExplorerState) -> str:
         "<b>closed loop</b> " + ("stable" if state.stable else
                                   "stable from reference to output, but a hidden pole is not"
                                   if state.io_stable else "UNSTABLE")
-        + f"; poles {', '.join(explorer._fmt_complex(p) for p in state.closed_loop_poles)}",
+        + f"; poles {', '.join(explorer.format_complex(p) for p in state.closed_loop_poles)}",
         f"<b>step</b> overshoot {f(state.overshoot_pct_measured, ' %')}, settling (2 %) "
         f"{f(state.settling_time_measured, ' s')}, steady-state error "
         f"{f(state.steady_state_error)}, final value T(0) = {f(state.final_value)}",
@@ -285,28 +285,27 @@ def describe(state: ExplorerState) -> str:
 # ------------------------------------------------------------------- the widget
 
 
-def _slider(widgets: Any, rng: explorer.SliderRange, continuous: bool) -> Any:
+def _slider(widgets: Any, rng: SliderRange, continuous: bool) -> Any:
     return widgets.FloatSlider(
         value=rng.value, min=rng.min, max=rng.max, step=rng.step, description="",
         continuous_update=continuous, readout_format=".4g",
         layout=widgets.Layout(width="420px"))
 
 
-def root_locus_explorer(plant_name: str = PLANT_NAMES[0], *, continuous: bool = False,
+def root_locus_explorer(model: LinearModel, *, continuous: bool = False,
                         update: Callable[..., ExplorerState] = explorer.update) -> Any:
-    """The live explorer as an :class:`ipywidgets.VBox` (display it in JupyterLab).
+    """The live explorer on ``model`` as an :class:`ipywidgets.VBox` (display it in JupyterLab).
 
-    The robot's plants get a published/corrected toggle; the propeller gets none.
-    ``continuous=True`` updates while a slider is dragged (default: on release).
-    ``update`` is the pure function called on every event (tests may pass a spy).
+    ``model``: one of :func:`coursekit.design.explorer.models`. If its plant offers
+    other explorer models, a toggle switches between them (the robot: published and
+    corrected); otherwise there is none (the propeller). ``continuous=True`` updates
+    while a slider is dragged (default: on release). ``update`` is the pure function
+    called on every event with the current model first (tests may pass a spy).
     """
     import ipywidgets as widgets
 
-    if plant_name not in PLANT_NAMES:
-        raise ValueError(f"plant_name must be one of {PLANT_NAMES}, got {plant_name!r}")
-    plants = explorer.plant_choices()
-    current = {"name": plant_name}
-    d0: ExplorerDefaults = explorer.default_ranges(plant_name)
+    d0: ExplorerDefaults = explorer.default_ranges(model)
+    current = {"model": model}
     sliders = {
         "pd_zero": _slider(widgets, d0.pd_zero, continuous),
         "pi_zero": _slider(widgets, d0.pi_zero, continuous),
@@ -319,20 +318,20 @@ def root_locus_explorer(plant_name: str = PLANT_NAMES[0], *, continuous: bool = 
     image = widgets.Image(format="png", layout=widgets.Layout(width="100%", max_width="960px"))
 
     def kwargs() -> dict[str, float]:
-        d = explorer.default_ranges(current["name"])
+        d = explorer.default_ranges(current["model"])
         return {**{k: float(s.value) for k, s in sliders.items()}, "t_final": d.t_final}
 
     def title() -> str:
-        return f"{current['name']}: C(s) = K (s + z_PD)(s + z_PI)/s, unity negative feedback"
+        return f"{current['model'].label}: C(s) = K (s + z_PD)(s + z_PI)/s, unity negative feedback"
 
-    state = update(plants[plant_name], **kwargs())
+    state = update(model, **kwargs())
     fig = ExplorerFigure.create(state, title())
     image.value = fig.png()
     message.value = describe(state)
 
     def refresh(*_args: Any, relimit: bool = False) -> None:
         try:
-            st = update(plants[current["name"]], **kwargs())
+            st = update(current["model"], **kwargs())
             if relimit:
                 fig.set_limits(st)
             fig.show(st, title())
@@ -353,7 +352,7 @@ def root_locus_explorer(plant_name: str = PLANT_NAMES[0], *, continuous: bool = 
 
     def reset(*_args: Any) -> None:
         try:
-            d = explorer.default_ranges(current["name"])
+            d = explorer.default_ranges(current["model"])
             suspended["on"] = True
             try:
                 for k, s in sliders.items():
@@ -373,16 +372,18 @@ def root_locus_explorer(plant_name: str = PLANT_NAMES[0], *, continuous: bool = 
     rows = [widgets.HBox([widgets.Label(labels[k], layout=widgets.Layout(width="260px")), s])
             for k, s in sliders.items()]
     controls: list[Any] = []
-    if plant_name in TWIP_TOGGLE.values():
+    siblings = model.plant.explorer_models()
+    if len(siblings) > 1:
         toggle = widgets.ToggleButtons(
-            options=list(TWIP_TOGGLE), value=next(k for k, v in TWIP_TOGGLE.items() if v == plant_name),
-            description="robot plant:", tooltip="cintra2021 Eq. (64) as printed, or the corrected model")
+            options=[(m.version, m) for m in siblings], value=model,
+            tooltips=[m.label for m in siblings], description="plant version:",
+            tooltip=f"which linear model of the {model.plant.title}")
 
         def switch(change: Any) -> None:
             try:
-                current["name"] = TWIP_TOGGLE[change["new"]]
+                current["model"] = change["new"]
                 reset_button.tooltip = ("set the sliders to this plant's starting design: "
-                                        + explorer.default_ranges(current["name"]).source)
+                                        + explorer.default_ranges(current["model"]).source)
                 refresh(relimit=True)
             except Exception as exc:
                 message.value = f"<span style='color:#b00'>{type(exc).__name__}: {exc}</span>"
@@ -397,4 +398,6 @@ def root_locus_explorer(plant_name: str = PLANT_NAMES[0], *, continuous: bool = 
     box._coursekit_refresh = refresh  # for tests: one slider event without a frontend
     box._coursekit_sliders = sliders
     box._coursekit_message = message
+    box._coursekit_figure = fig
+    box._coursekit_model = lambda: current["model"]
     return box

@@ -2,10 +2,13 @@
 
 This module computes the data of the chapter (the designs, their closed loops
 and step metrics, the comparison with the identified plant, the four damping
-coefficients the report prints); :mod:`coursekit.views.figures.propeller` turns
-them into tables and figures. The methods themselves live in
-:mod:`coursekit.design` (one module per method; :mod:`coursekit.design.loops`
-has the map).
+coefficients the report prints), and the report's PID and the course's run as
+discrete PIDs (:func:`propeller_discrete_designs`, how chapter 8 ends);
+:mod:`coursekit.views.figures.propeller` and
+:mod:`coursekit.views.figures.discrete_pid` turn them into tables and figures.
+The methods themselves live in :mod:`coursekit.design` (one module per method;
+:mod:`coursekit.design.loops` has the map). The report's numbers are read from
+:mod:`coursekit.sources.teles2019`.
 
 **Step metrics** (:func:`closed_loop_metrics`) are measured the way MATLAB's
 step-plot "characteristics" (``stepinfo``) measure them, because that is how the
@@ -13,9 +16,6 @@ report's Section 4 numbers were obtained: overshoot and the 2 % settling band
 relative to the loop's *final value*, the steady-state error ``1 - final value``
 for a unit step (a reference of 45 gives the same percentages: the loops are
 linear). :mod:`coursekit.metrics` does the measuring.
-
-(This module is to move into the ``coursekit.studies`` package when
-``studies.py`` is split; it is a top-level module only until then.)
 
 Bad input raises :class:`ValueError` naming the parameter.
 """
@@ -48,6 +48,9 @@ from coursekit.design.ziegler_nichols import ziegler_nichols
 from coursekit.metrics import step_metrics
 from coursekit.params import TELES2019_PRINTED_PLANT, PropellerPendulumParams
 from coursekit.plants import PROPELLER
+from coursekit.sources import teles2019
+from coursekit.studies.discrete_pid import PROPELLER_PID, PROPELLER_REQUIREMENTS, DiscreteLoopStudy, discrete_pid_study
+from coursekit.studies.sample_time import propeller_rate_choice
 
 __all__ = [
     "DESIGN_OVERSHOOT_PCT",
@@ -69,6 +72,7 @@ __all__ = [
     "REQUIREMENT",
     "DampingVariant",
     "Design",
+    "DiscreteDesign",
     "LoopMetrics",
     "Requirement",
     "RobustnessCase",
@@ -77,6 +81,7 @@ __all__ = [
     "damping_variants",
     "designs",
     "disturbance_loop",
+    "propeller_discrete_designs",
     "robustness",
     "step_samples",
 ]
@@ -89,8 +94,8 @@ __all__ = [
 class Requirement:
     """teles2019's requirement (Abstract): overshoot below 40 %, settling within 4 s."""
 
-    max_overshoot_pct: float = 40.0
-    max_settling_time: float = 4.0
+    max_overshoot_pct: float = teles2019.ABSTRACT_MAX_OVERSHOOT.value
+    max_settling_time: float = teles2019.ABSTRACT_MAX_SETTLING_TIME.value
 
 
 REQUIREMENT = Requirement()
@@ -188,16 +193,20 @@ FAR_POLE_FACTOR = 5.0
 FR_CROSSOVER = 8.0
 FR_PHASE_MARGIN = 60.0
 
-#: teles2019's controllers exactly as printed.
-REPORT_ZN_PI = PID(kp=7.47, ki=0.14, kd=0.0)             # Section 3.3, "7.47 + 0.14/s"
-REPORT_ZN_KCR, REPORT_ZN_PCR = 17.0, 9.0                  # Section 3.3
-REPORT_PP_PID = PID(kp=0.591, ki=25.208, kd=2.521)       # Section 3.6 / 4.3
-REPORT_PP_THIRD_POLE = -3.3                               # Section 3.6
-REPORT_LEAD_LAG = LeadLag(10.0, (9.0, 4.0), (0.6, 10.0))  # Section 3.9 / 4.4
-REPORT_STATE_GAIN = (183.24, 2.14)                        # Section 3.10
-REPORT_REFERENCE_DEG = 45.0                               # Sections 3.3, 4.1, 4.3: the set point, degrees
-REPORT_C, REPORT_J = 0.00349, 0.00498                     # Section 3.1: c and J as printed
-REPORT_S310_A1 = 0.7                                      # Section 3.10: a1 of p_a
+#: teles2019's controllers exactly as printed (read from :mod:`coursekit.sources.teles2019`).
+_ZN_PI_KP, _ZN_PI_KI = teles2019.SECTION_3_3_PI.value
+REPORT_ZN_PI = PID(kp=_ZN_PI_KP, ki=_ZN_PI_KI, kd=0.0)   # Section 3.3, "7.47 + 0.14/s"
+REPORT_ZN_KCR = teles2019.SECTION_3_3_ULTIMATE_GAIN.value    # Section 3.3
+REPORT_ZN_PCR = teles2019.SECTION_3_3_ULTIMATE_PERIOD.value  # Section 3.3
+REPORT_PP_PID = PID(*teles2019.SECTION_3_6_PID_GAINS.value)  # Section 3.6 / 4.3
+REPORT_PP_THIRD_POLE = teles2019.SECTION_3_6_THIRD_POLE.value  # Section 3.6
+_LL_K, _LL_Z1, _LL_Z2, _LL_P1, _LL_P2 = teles2019.SECTION_3_9_LEAD_LAG.value
+REPORT_LEAD_LAG = LeadLag(_LL_K, (_LL_Z1, _LL_Z2), (_LL_P1, _LL_P2))  # Section 3.9 / 4.4
+REPORT_STATE_GAIN = teles2019.SECTION_3_10_STATE_GAIN.value  # Section 3.10
+REPORT_REFERENCE_DEG = teles2019.SECTION_3_3_REFERENCE.value  # Sections 3.3, 4.1, 4.3: the set point, degrees
+REPORT_C = teles2019.SECTION_3_1_FRICTION.value              # Section 3.1: c as printed
+REPORT_J = teles2019.SECTION_3_1_INERTIA.value               # Section 3.1: J as printed
+REPORT_S310_A1 = teles2019.SECTION_3_10_OPEN_LOOP_POLYNOMIAL.value[0]  # Section 3.10: a1 of p_a
 
 
 @dataclass(frozen=True)
@@ -385,3 +394,36 @@ def damping_variants() -> tuple[float, float, list[DampingVariant]]:
         pole = np.roots([1.0, a1, P.a0])[0]
         out.append(DampingVariant(label, a1, zeta, complex(pole), m))
     return P.b0, P.a0, out
+
+
+# --------------------------------------------------------------------------------------
+# how chapter 8 ends: the PID designs as discrete PIDs
+# --------------------------------------------------------------------------------------
+@dataclass(frozen=True)
+class DiscreteDesign:
+    """One PID design run as the Section 5.4 discrete PID on the printed plant (chapter 6's loop).
+
+    ``meets``: stable and within :data:`coursekit.studies.discrete_pid.PROPELLER_REQUIREMENTS`.
+    """
+
+    name: str
+    gains: tuple[float, float, float]
+    study: DiscreteLoopStudy
+    meets: bool
+
+
+def propeller_discrete_designs(sample_time: float | None = None,
+                               t_final: float = 30.0) -> tuple[DiscreteDesign, ...]:
+    """The report's PID and the course's pole-placement PID, run as discrete PIDs on the
+    printed plant at ``sample_time`` (default: :func:`coursekit.studies.sample_time.propeller_rate_choice`)."""
+    T = propeller_rate_choice().chosen if sample_time is None else validators.sample_time(sample_time)
+    course = next(d for d in designs()
+                  if d.by == "course" and d.method == "PID by pole placement" and "third pole" in d.controller)
+    candidates = {"teles2019 PID (Sections 3.6, 4.3)": PROPELLER_PID,
+                  "course PID by pole placement": (course.law.kp, course.law.ki, course.law.kd)}
+    out = []
+    for name, gains in candidates.items():
+        st = discrete_pid_study(PROPELLER.transfer_function("printed"), gains, T, t_final, label=name)
+        meets = st.stable and all(PROPELLER_REQUIREMENTS.met_by(st.metrics).values())
+        out.append(DiscreteDesign(name, tuple(gains), st, bool(meets)))  # type: ignore[arg-type]
+    return tuple(out)

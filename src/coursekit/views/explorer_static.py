@@ -1,13 +1,15 @@
 """Static root-locus explorers for the rendered book: plotly figures with precomputed slider steps.
 
 The book has no kernel, so a slider cannot call Python. Instead every slider
-position is computed here, once, with :func:`coursekit.explorer.update` (the same
-pure function the live widget calls), and stored in the figure as a plotly
+position is computed here, once, with :func:`coursekit.design.explorer.update` (the
+same pure function the live widget calls), and stored in the figure as a plotly
 *frame*; moving the slider shows that frame. Nothing is computed in the browser.
 
-One figure varies one parameter (``vary``: the PD zero, the PI zero or the loop
-gain) with the others held at fixed values (by default the starting values of
-:func:`coursekit.explorer.default_ranges`). Each figure has two panels: the root
+One figure shows one linear model (a :class:`~coursekit.plants.LinearModel` of
+:func:`coursekit.design.explorer.models`) and varies one parameter (``vary``: the PD
+zero, the PI zero or the loop gain) with the others held at fixed values (by
+default the model's starting values, :func:`coursekit.design.explorer.default_ranges`).
+Each figure has two panels: the root
 locus with the open-loop poles and zeros, the design pole, the region that meets
 the overshoot and settling-time requirements and the closed-loop poles at the
 current gain; and the closed-loop step response. The numbers of the current
@@ -25,7 +27,7 @@ run (nbval compares it).
 **Precision.** Numbers are rounded to :data:`SIGNIFICANT_DIGITS` significant
 digits and stored as 32-bit floats (base64 typed arrays, about 5.3 characters
 per number): small pages, and output that does not change with the last bits of
-a BLAS. The stored values equal :func:`coursekit.explorer.update`'s to a relative
+a BLAS. The stored values equal :func:`coursekit.design.explorer.update`'s to a relative
 ``5e-6`` (half a unit in the sixth digit); :func:`decode_array` reads them back (the tests compare every frame).
 Infinite or undefined values, and values beyond the float32 range (a diverging
 response), are stored as NaN (a gap in a line).
@@ -45,13 +47,9 @@ import plotly.graph_objects as go
 import plotly.io as pio
 from plotly.subplots import make_subplots
 
-from coursekit.explorer import (
-    PLANT_NAMES,
-    ExplorerState,
-    default_ranges,
-    plant_choices,
-    update,
-)
+from coursekit.design.explorer import ExplorerState, default_ranges, format_number, update
+from coursekit.numerics import siso_polynomials
+from coursekit.plants import LinearModel
 
 __all__ = [
     "SIGNIFICANT_DIGITS",
@@ -164,12 +162,8 @@ def _region_polygon(zeta_min: float, sigma_max: float, x_min: float) -> tuple[li
     return [float(v) for v in quantize(xs)], [float(v) for v in quantize(ys)]
 
 
-def _fmt(x: float, unit: str = "", digits: int = 3) -> str:
-    if math.isnan(x):
-        return "n/a"
-    if math.isinf(x):
-        return "not within the plot" if unit == " s" else "inf"
-    return f"{x:.{digits}g}{unit}"
+def _fmt(x: float, unit: str = "") -> str:
+    return format_number(x, unit, never="not within the plot")
 
 
 def state_title(state: ExplorerState, label: str, value: float) -> str:
@@ -192,22 +186,21 @@ def state_title(state: ExplorerState, label: str, value: float) -> str:
 # ------------------------------------------------------------------- the figure
 
 
-def default_values(plant_name: str) -> dict[str, float]:
-    """The fixed values of a static explorer: the explorer's starting values."""
-    return default_ranges(plant_name).values()
+def default_values(model: LinearModel) -> dict[str, float]:
+    """The fixed values of a static explorer on ``model``: the explorer's starting values."""
+    return default_ranges(model).values()
 
 
-def explorer_states(plant_name: str, vary: str, values: Sequence[float],
+def explorer_states(model: LinearModel, vary: str, values: Sequence[float],
                     fixed: Mapping[str, float] | None = None) -> list[ExplorerState]:
-    """:func:`coursekit.explorer.update` at every slider value (the frames' source)."""
+    """:func:`coursekit.design.explorer.update` on ``model`` at every slider value (the frames' source)."""
+    kwargs = {**default_values(model), **(fixed or {})}
     if vary not in VARIABLES:
         raise ValueError(f"vary must be one of {tuple(VARIABLES)}, got {vary!r}")
-    kwargs = {**default_values(plant_name), **(fixed or {})}
-    plant = plant_choices()[plant_name]
     states = []
     for v in values:
         kw = {**kwargs, vary: float(v)}
-        states.append(update(plant, n_gains=STATIC_N_GAINS, n_samples=STATIC_N_SAMPLES, **kw))
+        states.append(update(model, n_gains=STATIC_N_GAINS, n_samples=STATIC_N_SAMPLES, **kw))
     return states
 
 
@@ -215,7 +208,7 @@ def explorer_states(plant_name: str, vary: str, values: Sequence[float],
 class StaticExplorer:
     """A static explorer: its figure and what each slider step was computed from."""
 
-    plant_name: str
+    model: LinearModel
     vary: str
     values: tuple[float, ...]
     fixed: dict[str, float]     # every other argument of update
@@ -224,7 +217,7 @@ class StaticExplorer:
     div_id: str
 
     def update_kwargs(self, i: int) -> dict[str, float]:
-        """The arguments of :func:`coursekit.explorer.update` behind step ``i``."""
+        """The arguments of :func:`coursekit.design.explorer.update` (after the model) behind step ``i``."""
         return {**self.fixed, self.vary: self.values[i],
                 "n_gains": STATIC_N_GAINS, "n_samples": STATIC_N_SAMPLES}  # type: ignore[dict-item]
 
@@ -242,11 +235,10 @@ class StaticExplorer:
                     "modeBarButtonsToRemove": ["toImage", "select2d", "lasso2d"]})
 
 
-def _default_slider_values(plant_name: str, vary: str) -> np.ndarray:
-    d = default_ranges(plant_name)
-    start = d.values()[vary]
-    plant = plant_choices()[plant_name]
-    poles = np.roots(np.asarray(plant.den[0][0], dtype=float).ravel())
+def _default_slider_values(model: LinearModel, vary: str) -> np.ndarray:
+    start = default_values(model)[vary]
+    num, den = siso_polynomials(model.tf)
+    poles = np.roots(den)
     real_poles = [float(-p.real) for p in poles if abs(p.imag) < 1e-12]
     if vary == "pd_zero":
         # from a zero in the right half-plane to well left of the design pole, the plant's
@@ -262,45 +254,43 @@ def _default_slider_values(plant_name: str, vary: str) -> np.ndarray:
         grid = k0 * np.concatenate([np.arange(0.0, 1.0, 0.1), np.arange(1.0, 3.01, 0.25)])
         extra = [start]
         # where the characteristic polynomial loses its leading coefficient
-        num = np.asarray(plant.num[0][0], dtype=float).ravel()
-        num = np.trim_zeros(num, "f")
-        den = np.asarray(plant.den[0][0], dtype=float).ravel()
         if num.size == den.size:
             extra.append(float(-den[0] / num[0]))
     values = np.unique(np.round(np.concatenate([grid, extra]), 4))
     return values
 
 
-def static_explorer(plant_name: str = PLANT_NAMES[0], vary: str = "pd_zero",
+def static_explorer(model: LinearModel, vary: str = "pd_zero",
                     values: Sequence[float] | None = None,
                     fixed: Mapping[str, float] | None = None,
                     div_id: str | None = None) -> StaticExplorer:
-    """Build the static explorer on ``plant_name`` varying ``vary`` over ``values``.
+    """Build the static explorer on ``model`` varying ``vary`` over ``values``.
 
-    ``fixed`` overrides the other arguments of :func:`coursekit.explorer.update`
-    (default: the plant's starting values). ``values`` default to a grid that
-    includes the starting value and the degenerate positions.
+    ``model``: one of :func:`coursekit.design.explorer.models` (a
+    :class:`~coursekit.plants.LinearModel` with an explorer preset). ``fixed``
+    overrides the other arguments of :func:`coursekit.design.explorer.update`
+    (default: the model's starting values). ``values`` default to a grid that
+    includes the starting value and the degenerate positions. The default
+    ``div_id`` is made from the model's label and ``vary``.
     """
-    if plant_name not in PLANT_NAMES:
-        raise ValueError(f"plant_name must be one of {PLANT_NAMES}, got {plant_name!r}")
+    fixed_all = {**default_values(model), **(fixed or {})}
     if vary not in VARIABLES:
         raise ValueError(f"vary must be one of {tuple(VARIABLES)}, got {vary!r}")
-    fixed_all = {**default_values(plant_name), **(fixed or {})}
     start = fixed_all[vary]
-    vals = np.asarray(_default_slider_values(plant_name, vary) if values is None else values,
+    vals = np.asarray(_default_slider_values(model, vary) if values is None else values,
                       dtype=float)
     if vals.ndim != 1 or vals.size < 2:
         raise ValueError("values must be a sequence of at least two numbers")
     if not np.all(np.isfinite(vals)):
         raise ValueError("values must be finite")
-    states = explorer_states(plant_name, vary, vals, fixed_all)
+    states = explorer_states(model, vary, vals, fixed_all)
     active = int(np.argmin(np.abs(vals - start)))
     label, _unit = VARIABLES[vary]
-    slug = "".join(c if c.isalnum() else "-" for c in plant_name.lower()).strip("-")
+    slug = "".join(c if c.isalnum() else "-" for c in model.label.lower()).strip("-")
     div_id = div_id or f"explorer-{slug}-{vary}".replace("--", "-")
-    fig = _figure(plant_name, vary, label, vals, states, active)
+    fig = _figure(vary, label, vals, states, active)
     fixed_out = {k: float(v) for k, v in fixed_all.items() if k != vary}
-    return StaticExplorer(plant_name, vary, tuple(float(v) for v in vals), fixed_out, active,
+    return StaticExplorer(model, vary, tuple(float(v) for v in vals), fixed_out, active,
                           fig, div_id)
 
 
@@ -355,7 +345,7 @@ def _subplot_layout() -> dict[str, Any]:
     return {k: layout[k] for k in ("xaxis", "yaxis", "xaxis2", "yaxis2", "annotations")}
 
 
-def _figure(plant_name: str, vary: str, label: str, values: np.ndarray,
+def _figure(vary: str, label: str, values: np.ndarray,
             states: Sequence[ExplorerState], active: int) -> dict[str, Any]:
     """The figure as a plotly JSON dict (built without plotly's slow validation)."""
     first = states[active]
@@ -443,18 +433,18 @@ def _figure(plant_name: str, vary: str, label: str, values: np.ndarray,
     return {"data": traces, "layout": layout, "frames": frames}
 
 
-def static_explorer_figure(plant_name: str = PLANT_NAMES[0], vary: str = "pd_zero",
+def static_explorer_figure(model: LinearModel, vary: str = "pd_zero",
                            values: Sequence[float] | None = None,
                            fixed: Mapping[str, float] | None = None) -> go.Figure:
     """Just the plotly figure of :func:`static_explorer`, validated."""
-    return static_explorer(plant_name, vary, values, fixed).as_figure()
+    return static_explorer(model, vary, values, fixed).as_figure()
 
 
-def static_explorer_html(plant_name: str = PLANT_NAMES[0], vary: str = "pd_zero",
+def static_explorer_html(model: LinearModel, vary: str = "pd_zero",
                          values: Sequence[float] | None = None,
                          fixed: Mapping[str, float] | None = None,
                          div_id: str | None = None) -> Any:
     """The static explorer as :class:`IPython.display.HTML` (plotly.js not included)."""
     from IPython.display import HTML
 
-    return HTML(static_explorer(plant_name, vary, values, fixed, div_id).to_html())
+    return HTML(static_explorer(model, vary, values, fixed, div_id).to_html())
