@@ -248,6 +248,17 @@ def test_explorer_models_and_labels():
     assert ROBOT.linear("sign-corrected").preset is None
 
 
+def test_plant_params_default_and_given():
+    """The base class keeps the parameters: ``params_type()`` unless the constructor is given some."""
+    from coursekit.plants.propeller import PropellerPlant
+    from coursekit.plants.robot import RobotPlant
+
+    assert RobotPlant().params == TwoWheeledPendulumParams()
+    assert type(PROPELLER.params) is PropellerPlant.params_type
+    heavy = TwoWheeledPendulumParams(m_p=1.2)
+    assert RobotPlant(heavy).params is heavy
+
+
 def test_propeller_versions():
     G = PROPELLER.transfer_function("printed")
     np.testing.assert_allclose(control.tfdata(G)[1][0][0], [1.0, 0.632, 9.998])

@@ -10,8 +10,8 @@ import pytest
 from scipy.integrate import solve_ivp
 
 from coursekit.design.pid import PID
-from coursekit.sim.loops import sampled_data_loop, sweep, tustin_loop, tustin_pid
-from coursekit.sim.poles import loop_poles, max_stable_sample_time
+from coursekit.sim.loops import gain_rows, sampled_data_loop, sweep, tustin_loop, tustin_pid
+from coursekit.sim.poles import loop_poles, max_stable_sample_time, refine_edge
 from coursekit.sim.zoh import zoh_matrices, zoh_plant_polynomials
 
 #: cintra2021 Eq. (64) and the PID of Eqs. (86)-(88)
@@ -197,6 +197,32 @@ def test_max_stable_sample_time_known_answers():
     lim = max_stable_sample_time(control.tf([b], [1.0, a]), (kp, 0.0, 0.0), 1e-3, 0.5, n_grid=50)
     assert lim.limit == pytest.approx(math.log((K + 1) / (K - 1)) / a, abs=1e-8)
     assert lim.stable_intervals[0][0] == pytest.approx(1e-3)
+
+
+def test_refine_edge_absolute_and_relative_brackets():
+    """One bisection for both scans: ``atol`` (linear grid) or ``rtol`` (log grid), stable side returned."""
+    edge = 0.3
+    below = lambda T: T < edge  # noqa: E731  stable below the edge
+    above = lambda T: T > edge  # noqa: E731  stable above it
+    lo = refine_edge(below, 0.25, 0.35, atol=1e-9)
+    assert lo <= edge < lo + 1e-9
+    hi = refine_edge(above, 0.25, 0.35, rtol=1e-9)
+    assert hi - 1e-9 * hi <= edge < hi
+    calls: list[float] = []
+    refine_edge(lambda T: calls.append(T) or T < edge, 0.25, 0.35, atol=0.1)
+    assert calls == [0.25]  # bracket already narrow enough: no bisection
+    for kwargs in ({}, {"atol": 1e-9, "rtol": 1e-9}):
+        with pytest.raises(ValueError, match="atol and rtol"):
+            refine_edge(below, 0.25, 0.35, **kwargs)
+
+
+def test_gain_rows_shapes():
+    assert gain_rows((1.0, 2.0, 3.0)).shape == (1, 3)
+    assert gain_rows(np.ones((4, 3))).shape == (4, 3)
+    for bad, match in (([1.0, 2.0], "shape"), (np.ones((0, 3)), "shape"), (np.ones((1, 1, 3)), "shape"),
+                       ([1.0, math.nan, 0.0], "NaN"), ([1.0, math.inf, 0.0], "finite")):
+        with pytest.raises(ValueError, match=f"gains.*{match}"):
+            gain_rows(bad)
 
 
 def test_tustin_loop_hides_what_the_zoh_loop_shows():

@@ -74,18 +74,11 @@ class CartPendulum(Plant):
     sign_convention = "positive angle leans the pendulum backwards, away from a positive cart acceleration"
     default_sample_time = 0.01
     default_version = "damped"
-
-    def __init__(self, params: CartPendulumParams | None = None) -> None:
-        super().__init__()
-        self._params = params or CartPendulumParams()
+    params_type = CartPendulumParams
 
     @property
     def versions(self) -> Mapping[str, str]:
         return {"damped": "with the pivot friction c", "undamped": "without pivot friction (c = 0)"}
-
-    @property
-    def params(self) -> CartPendulumParams:
-        return self._params
 
     def symbolic_model(self) -> sp.Eq:
         t = sp.symbols("t")

@@ -92,6 +92,13 @@ def _validate(t: object, y: object) -> tuple[np.ndarray, np.ndarray]:
     return tt, yy
 
 
+def _response(t: object, y: object, reference: object,
+              initial: object) -> tuple[np.ndarray, np.ndarray, float, float]:
+    """``t`` and ``y`` checked by :func:`_validate`, then ``reference`` and ``initial`` as finite floats."""
+    tt, yy = _validate(t, y)
+    return tt, yy, _finite_number("reference", reference), _finite_number("initial", initial)
+
+
 def _step(reference: float, initial: float, what: str) -> float:
     step = reference - initial
     if step == 0.0:
@@ -119,9 +126,7 @@ def overshoot_pct(t: object, y: object, reference: float, *, initial: float = 0.
 
     ``step = reference - initial``; raises ValueError naming ``reference`` if it is 0.
     """
-    tt, yy = _validate(t, y)
-    r = _finite_number("reference", reference)
-    y0 = _finite_number("initial", initial)
+    tt, yy, r, y0 = _response(t, y, reference, initial)
     step = _step(r, y0, "overshoot")
     excess = float(np.max(math.copysign(1.0, step) * (yy - r)))
     return 100.0 * max(0.0, excess) / abs(step)
@@ -175,9 +180,7 @@ def settling_time(
     ``t[0]`` if no sample is outside, and ``inf`` if the last sample is outside
     (not settled within the data).
     """
-    tt, yy = _validate(t, y)
-    r = _finite_number("reference", reference)
-    y0 = _finite_number("initial", initial)
+    tt, yy, r, y0 = _response(t, y, reference, initial)
     if band is None:
         thr = _finite_number("threshold", threshold)
         if thr <= 0.0:
@@ -240,9 +243,7 @@ def rise_time(
     response never reaches the upper level. Raises ValueError naming
     ``reference`` for a zero step, ``limits`` unless ``0 <= low < high <= 1``.
     """
-    tt, yy = _validate(t, y)
-    r = _finite_number("reference", reference)
-    y0 = _finite_number("initial", initial)
+    tt, yy, r, y0 = _response(t, y, reference, initial)
     step = _step(r, y0, "rise time")
     try:
         low, high = (float(v) for v in limits)
@@ -299,9 +300,7 @@ def step_metrics(
     Raises ValueError naming ``reference`` for a zero step (see the module
     docstring for the absolute measures to use then).
     """
-    tt, yy = _validate(t, y)
-    r = _finite_number("reference", reference)
-    y0 = _finite_number("initial", initial)
+    tt, yy, r, y0 = _response(t, y, reference, initial)
     _step(r, y0, "step_metrics (overshoot, settling and rise time)")
     p = peak(tt, yy, r, initial=y0)
     return StepMetrics(

@@ -5,6 +5,7 @@
 module with a :class:`Plant` subclass and a :func:`register` call.
 """
 
+from coursekit.plants import base
 from coursekit.plants.base import (
     ExplorerPreset,
     LinearModel,
@@ -18,15 +19,4 @@ from coursekit.plants.base import (
 from coursekit.plants.robot import ROBOT
 from coursekit.plants.propeller import PROPELLER
 
-__all__ = [
-    "PROPELLER",
-    "ROBOT",
-    "ExplorerPreset",
-    "LinearModel",
-    "Plant",
-    "Signal",
-    "all_plants",
-    "get_plant",
-    "register",
-    "unregister",
-]
+__all__ = ["PROPELLER", "ROBOT", *base.__all__]

@@ -3,7 +3,8 @@
 A :class:`Plant` is one physical machine (the robot, the propeller pendulum, or a
 plant a test defines). It knows
 
-* its **parameters**, with provenance (:attr:`Plant.params`);
+* its **parameters**, with provenance (:attr:`Plant.params`, an instance of the
+  subclass's :attr:`Plant.params_type`, the default one unless the constructor is given one);
 * its **symbolic model** (:meth:`Plant.symbolic_model`: the SymPy equations of motion);
 * its **nonlinear right-hand side** ``x' = f(t, x, u)`` (:meth:`Plant.rhs`), with the
   state and input named in :attr:`Plant.state_names` and :attr:`Plant.input`;
@@ -147,20 +148,25 @@ class Plant(ABC):
     #: sample time the source's digital controller uses (s)
     default_sample_time: float
     default_version: str
+    #: the parameters' class (a dataclass of :mod:`coursekit.params`); called with no
+    #: arguments it gives the default parameters
+    params_type: type[Any]
 
-    def __init__(self) -> None:
+    def __init__(self, params: Any = None) -> None:
+        """A plant with ``params`` (default ``params_type()``)."""
         self._models: dict[str, LinearModel] = {}
+        self._params = self.params_type() if params is None else params
+
+    @property
+    def params(self) -> Any:
+        """The physical parameters (an instance of :attr:`params_type`)."""
+        return self._params
 
     # ------------------------------------------------------------ what a subclass provides
     @property
     @abstractmethod
     def versions(self) -> Mapping[str, str]:
         """The named linear versions, ``name -> description``, in teaching order."""
-
-    @property
-    @abstractmethod
-    def params(self) -> Any:
-        """The physical parameters (a dataclass of :mod:`coursekit.params`)."""
 
     @abstractmethod
     def symbolic_model(self) -> Any:

@@ -58,18 +58,11 @@ class PropellerPlant(Plant):
     sign_convention = "positive angle in the direction the propeller's thrust pushes the arm"
     default_sample_time = 0.02  # the rate chapter 6 chooses for this plant (20 ms)
     default_version = "printed"
-
-    def __init__(self, params: PropellerPendulumParams | None = None) -> None:
-        super().__init__()
-        self._params = params or PropellerPendulumParams()
+    params_type = PropellerPendulumParams
 
     @property
     def versions(self) -> Mapping[str, str]:
         return dict(VERSIONS)
-
-    @property
-    def params(self) -> PropellerPendulumParams:
-        return self._params
 
     def symbolic_model(self) -> sp.Eq:
         """``J theta'' = K V - c theta' - m g L sin(theta)``."""

@@ -99,18 +99,11 @@ class RobotPlant(Plant):
                        "stabilizing PID with e = r - y needs negative gains (or e = y - r)")
     default_sample_time = cintra.SECTION_5_4_SAMPLE_TIME.value  # cintra2021 Section 5.4: T_a = 5 ms
     default_version = "published"
-
-    def __init__(self, params: TwoWheeledPendulumParams | None = None) -> None:
-        super().__init__()
-        self._params = params or TwoWheeledPendulumParams()
+    params_type = TwoWheeledPendulumParams
 
     @property
     def versions(self) -> Mapping[str, str]:
         return {k: v.description for k, v in VERSIONS.items()}
-
-    @property
-    def params(self) -> TwoWheeledPendulumParams:
-        return self._params
 
     def _corrected_params(self) -> TwoWheeledPendulumParams:
         fields = {k: getattr(self._params, k) for k in ("g", "m_p", "R", "m_r", "H", "L", "l")}

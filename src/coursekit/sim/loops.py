@@ -31,7 +31,8 @@ The loop every function here simulates (sample time ``T``, instants ``t_k = kT``
   as its sampled-and-held version.
 
 Also here: :func:`sweep` (many gain sets at once), :func:`tustin_loop` (the
-all-Tustin loop of cintra2021 Appendix IX) and :func:`pid_coefficients_vector`.
+all-Tustin loop of cintra2021 Appendix IX), :func:`pid_coefficients_vector` and
+:func:`gain_rows` (the gain-array check the loops and :mod:`coursekit.sim.poles` share).
 The loop's poles and its sample-time limit are in :mod:`coursekit.sim.poles`.
 """
 
@@ -56,6 +57,7 @@ __all__ = [
     "LoopResult",
     "Signal",
     "SweepResult",
+    "gain_rows",
     "pid_abc",
     "pid_coefficients_vector",
     "sampled_data_loop",
@@ -292,15 +294,7 @@ def sweep(
     A, B, C = as_siso_state_space(plant)
     T, t = _time_grid(sample_time, t_final)
     r = _signal_on_grid("reference", reference, t)
-    G = np.asarray(gains, dtype=float)
-    if G.ndim == 1 and G.size == 3:
-        G = G[None, :]
-    if G.ndim != 2 or G.shape[1] != 3 or G.shape[0] == 0:
-        raise ValueError(f"gains must have shape (N, 3) with N >= 1, got {G.shape}")
-    if np.isnan(G).any():
-        raise ValueError("gains contains NaN")
-    if not np.isfinite(G).all():
-        raise ValueError("gains must be finite")
+    G = gain_rows(gains)
     a, b, c = pid_coefficients_vector(G, T)
     Ad, Bd = zoh_matrices(A, B, T)
     AdT = Ad.T.copy()
@@ -385,6 +379,21 @@ def tustin_loop(
     y = np.asarray(control.forced_response(closed, T=t, U=r).outputs, dtype=float).reshape(-1)
     u = np.asarray(control.forced_response(to_u, T=t, U=r).outputs, dtype=float).reshape(-1)
     return LoopResult(t=t, y=y, u=u, e=r - y, r=r)
+
+
+def gain_rows(gains: Sequence[float] | Sequence[Sequence[float]] | np.ndarray) -> np.ndarray:
+    """``gains`` as an ``(N, 3)`` float array of ``(kp, ki, kd)`` rows, ``N >= 1`` (one ``(3,)`` set is one row).
+
+    ValueError naming ``gains`` for any other shape, a NaN or an infinite gain.
+    """
+    G = np.atleast_2d(np.asarray(gains, dtype=float))
+    if G.ndim != 2 or G.shape[1] != 3 or G.shape[0] == 0:
+        raise ValueError(f"gains must have shape (3,) or (N, 3), got {np.shape(gains)}")
+    if np.isnan(G).any():
+        raise ValueError("gains contains NaN")
+    if not np.isfinite(G).all():
+        raise ValueError("gains must be finite")
+    return G
 
 
 def pid_coefficients_vector(gains: np.ndarray, sample_time: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:

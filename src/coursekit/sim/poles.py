@@ -16,8 +16,8 @@ of all rows from :func:`coursekit.numerics.batched_roots`:
 * :func:`loop_poles_radius_over_sample_times`: one gain set, many sample times
   (the plant from :func:`coursekit.sim.zoh.zoh_polynomials_over_sample_times`);
 * :func:`max_stable_sample_time` and :func:`stable_intervals`: scan the sample
-  times and refine every stable/unstable edge by bisection with
-  :func:`loop_poles`.
+  times and refine every stable/unstable edge by bisection
+  (:func:`refine_edge`) with :func:`loop_poles`.
 """
 
 from __future__ import annotations
@@ -25,12 +25,13 @@ from __future__ import annotations
 import math
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass
+from functools import partial
 
 import numpy as np
 
 from coursekit import validators
 from coursekit.numerics import batched_roots, conv_rows, deflate_rows
-from coursekit.sim.loops import pid_abc, pid_coefficients_vector
+from coursekit.sim.loops import gain_rows, pid_abc, pid_coefficients_vector
 from coursekit.sim.zoh import Plant, _zoh_polynomials, as_siso_state_space, zoh_polynomials_over_sample_times
 
 __all__ = [
@@ -39,6 +40,7 @@ __all__ = [
     "loop_poles",
     "loop_poles_radius_over_sample_times",
     "max_stable_sample_time",
+    "refine_edge",
     "stable_intervals",
 ]
 
@@ -105,21 +107,10 @@ def loop_poles(
     return _loop_poles(as_siso_state_space(plant), gains, T, cancel_tol)
 
 
-def _gain_rows(gains: Sequence[float] | np.ndarray) -> np.ndarray:
-    G = np.atleast_2d(np.asarray(gains, dtype=float))
-    if G.ndim != 2 or G.shape[1] != 3 or G.shape[0] == 0:
-        raise ValueError(f"gains must have shape (3,) or (N, 3), got {np.shape(gains)}")
-    if np.isnan(G).any():
-        raise ValueError("gains contains NaN")
-    if not np.isfinite(G).all():
-        raise ValueError("gains must be finite")
-    return G
-
-
 def _loop_poles(abc: tuple[np.ndarray, np.ndarray, np.ndarray], gains: Sequence[float] | np.ndarray,
                 T: float, cancel_tol: float) -> LoopPoles:
     single = np.asarray(gains, dtype=float).ndim == 1
-    G = _gain_rows(gains)
+    G = gain_rows(gains)
     N = G.shape[0]
     num_p, den_p = _zoh_polynomials(*abc, T)
     a, b, c = pid_coefficients_vector(G, T)
@@ -236,21 +227,10 @@ def max_stable_sample_time(
     def is_stable(T: float) -> bool:
         return bool(_loop_poles(abc, gains3, T, 1e-8).radius[0] < 1.0)
 
-    def edge(a: float, b: float) -> float:
-        """Bisect the transition in (a, b); returns the point on the stable side."""
-        sa = is_stable(a)
-        while b - a > tol:
-            mid = 0.5 * (a + b)
-            if is_stable(mid) == sa:
-                a = mid
-            else:
-                b = mid
-        return a if sa else b
-
     grid = np.linspace(lo_t, hi_t, int(n_grid))
     radius = loop_poles_radius_over_sample_times(plant, gains3, grid)
     stable = radius < 1.0
-    intervals, limit = stable_intervals(grid, stable, edge)
+    intervals, limit = stable_intervals(grid, stable, partial(refine_edge, is_stable, atol=tol))
     return SampleTimeLimit(limit, grid, radius, tuple(intervals))
 
 
@@ -275,6 +255,26 @@ def loop_poles_radius_over_sample_times(
     a, b, c = pid_abc(np.full(Ts.shape, kp), np.full(Ts.shape, ki), np.full(Ts.shape, kd), Ts)
     poles, fixed = _pid_loop_roots(num, den, a, b, c, cancel_tol)
     return np.max(np.where(fixed, 0.0, np.abs(poles)), axis=1)
+
+
+def refine_edge(stable_at: Callable[[float], bool], a: float, b: float, *,
+                atol: float | None = None, rtol: float | None = None) -> float:
+    """Bisect the stable/unstable transition in ``(a, b)``; returns the end on the stable side.
+
+    ``stable_at(a)`` says which side ``a`` is on; the bracket is halved until it is
+    no wider than ``atol`` (absolute) or ``rtol * b`` (relative to its current
+    upper end): give exactly one of the two.
+    """
+    if (atol is None) == (rtol is None):
+        raise ValueError("refine_edge needs exactly one of atol and rtol")
+    sa = stable_at(a)
+    while b - a > (atol if rtol is None else rtol * b):
+        mid = 0.5 * (a + b)
+        if stable_at(mid) == sa:
+            a = mid
+        else:
+            b = mid
+    return a if sa else b
 
 
 def stable_intervals(grid: np.ndarray, stable: np.ndarray,

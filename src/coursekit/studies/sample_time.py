@@ -25,13 +25,14 @@ from __future__ import annotations
 import math
 from collections.abc import Sequence
 from dataclasses import dataclass
+from functools import partial
 
 import control
 import numpy as np
 
 from coursekit import validators
 from coursekit.plants import PROPELLER, ROBOT
-from coursekit.sim.poles import loop_poles, loop_poles_radius_over_sample_times, stable_intervals
+from coursekit.sim.poles import loop_poles, loop_poles_radius_over_sample_times, refine_edge, stable_intervals
 from coursekit.sim.zoh import as_siso_state_space
 from coursekit.sources import cintra2021
 from coursekit.studies.discrete_pid import (
@@ -231,17 +232,7 @@ def stability_limit(plant: control.TransferFunction, gains: Sequence[float], *, 
     def stable_at(T: float) -> bool:
         return bool(loop_poles(plant, signed, T).stable[0])
 
-    def edge(a: float, b: float) -> float:
-        sa = stable_at(a)
-        while b - a > tol * b:
-            mid = 0.5 * (a + b)
-            if stable_at(mid) == sa:
-                a = mid
-            else:
-                b = mid
-        return a if sa else b
-
-    intervals, limit = stable_intervals(grid, stable, edge)
+    intervals, limit = stable_intervals(grid, stable, partial(refine_edge, stable_at, rtol=tol))
     small = small_sample_time_limit(plant, g, error_sign=sign)
     return StabilityLimit(label, limit, tuple(intervals), lo, hi, grid, radius, small)
 
