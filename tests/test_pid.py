@@ -187,6 +187,8 @@ def test_new_options_are_validated(name, bad) -> None:
 def test_sample_time_may_be_cleared_but_not_zero() -> None:
     pid = PID(*GAINS, sample_time=0.005)
     pid.sample_time = None
-    assert pid.transfer_function() is not None
+    num, den = control.tfdata(pid.transfer_function())
+    np.testing.assert_allclose(num[0][0], [GAINS[2], GAINS[0], GAINS[1]])
+    np.testing.assert_allclose(den[0][0], [1.0, 0.0])
     with pytest.raises(ValueError, match="sample_time"):
         pid.sample_time = 0.0
