@@ -7,10 +7,12 @@ SHELL := /bin/bash
 PYTHON ?= python3
 VENV   := .venv
 PY     := $(VENV)/bin/python
-JB     := $(VENV)/bin/jupyter-book
 STAMP  := $(VENV)/.installed
+NPM    ?= npm
+ASSETS := node_modules/.package-lock.json
 HOST   ?= 127.0.0.1
 PORT   ?= 8000
+JOBS   ?= auto
 export MPLBACKEND := Agg
 export PYDEVD_DISABLE_FILE_VALIDATION := 1
 
@@ -27,15 +29,28 @@ $(STAMP): requirements.lock pyproject.toml
 	$(PY) -m pip install --quiet --no-deps -e .
 	touch $(STAMP)
 
-## book: build the book with every notebook executed, warnings as errors
-book: $(STAMP)
-	$(JB) build . -n -W --keep-going --all
+# The plotly.js bundle the book ships (package.json, pinned in package-lock.json). Without
+# npm the build still works, shipping the plotly Python package's full 4.8 MB bundle.
+$(ASSETS): package.json package-lock.json
+	@if command -v $(NPM) >/dev/null 2>&1; then \
+	  $(NPM) ci --no-audit --no-fund --ignore-scripts --loglevel=error; \
+	else \
+	  echo "npm not found: the book ships plotly's full 4.8 MB bundle (with npm: the 1.2 MB basic one)" >&2; \
+	fi
+
+## book: build the book from executed notebooks, warnings as errors. Notebooks whose
+## executed copy (_build/executed/, e.g. from nbval in `make test`) is missing or stale
+## are executed first, in parallel on every core.
+book: $(STAMP) $(ASSETS)
+	$(PY) -m coursekit.booktools build
 	@echo
 	@echo "The book is built: $(CURDIR)/_build/html/index.html"
 
-## test: unit tests, nbval of every notebook, the strict book build, browser checks
-test: $(STAMP)
-	$(PY) -m pytest
+## test: one pytest on every core: nbval of every notebook first (it keeps the notebooks
+## it verified in _build/executed/), then the strict book build from those notebooks and
+## the browser checks, beside the unit tests (see conftest.py). Any failure fails it.
+test: $(STAMP) $(ASSETS)
+	$(PY) -m pytest -n $(JOBS) --dist loadfile
 
 ## lab: JupyterLab on the notebooks, for instructors (widgets work live)
 lab: $(STAMP)

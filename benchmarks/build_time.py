@@ -1,30 +1,32 @@
-"""How much of the book build is notebook execution, and how much is Jupyter Book?
+"""How long `make book` and `make test` take, against executing every notebook once.
 
-Usage::
+Usage (from the repository root)::
 
-    python benchmarks/build_time.py [--output DIR]
+    .venv/bin/python benchmarks/build_time.py [--worktree] [--uncached-baseline] [--keep DIR]
 
-In one run this
+In one run, in a fresh copy of the repository (``git clone`` of the committed state; with
+``--worktree``, the working tree's tracked and untracked-but-not-ignored files instead),
+with the repository's ``.venv`` and ``node_modules`` linked in so that nothing is
+installed (``make -o`` keeps make from reinstalling them; ``PYTHONPATH`` points at the
+copy's ``src`` so its kernels import the copy's coursekit):
 
-1. does a clean, executed build of the book, timing its wall time::
+1. **baseline**: every ``notebooks/*.ipynb`` executed once, one after another, each with
+   ``jupyter nbconvert --to notebook --execute`` (what ``make execute`` runs, into a
+   scratch folder instead of in place), from a clean ``_build`` (so the SymPy disk cache
+   starts empty and fills as the notebooks run, as it would for a new user);
+2. **make book**, clean: ``_build`` removed first;
+3. **make test**, clean: ``_build`` removed first (as CI runs it, in a fresh clone).
 
-       jupyter-book build <repo> --all -n -W --keep-going --path-output DIR
+With ``--uncached-baseline`` the baseline is also run with ``COURSEKIT_NO_CACHE=1``, to
+show what the SymPy disk cache saves (for information; the ratios use the cached one).
 
-   (``DIR/_build`` is removed first; without ``--output`` a temporary folder is
-   used and deleted afterwards);
-2. executes every ``notebooks/*.ipynb`` on its own with nbclient, timing each, and
-   every MyST-NB text notebook ``book/*.md`` (front matter ``file_format: mystnb``),
-   read with jupytext, or with MyST-NB's own reader if jupytext is not installed;
-3. prints a table of the notebook times, the build time, the sum of the notebook
-   times, and as its last line ``build overhead ratio: X.XX`` (build time divided
-   by that sum).
+It prints the times, then, as its last two lines::
 
-The build time includes kernel start-up and execution of every notebook, so the
-ratio is >= 1 and the part above 1 is what Sphinx and Jupyter Book add.
+    make test / baseline = X.XX (aim <= 1.5)
+    make book / baseline = X.XX (aim <= 0.6)
 
-Exit status: 1 if the build fails (nothing else is timed then), 2 if the build
-passed but a notebook failed when run on its own, 0 otherwise.
-``MPLBACKEND=Agg`` is set for the build and the kernels, as in ``make book``.
+Exit status: 0 when every step succeeded (whether or not the aims are met), 1 when a
+step failed (its log's tail is printed).
 """
 
 from __future__ import annotations
@@ -42,160 +44,135 @@ from pathlib import Path
 REPO = Path(__file__).resolve().parent.parent
 NOTEBOOK_TIMEOUT = 300  # seconds per cell, as execute.timeout in _config.yml
 LOG_TAIL_LINES = 60
+AIM_TEST, AIM_BOOK = 1.5, 0.6
 
 
 @dataclass
-class Timing:
+class Step:
     name: str
     seconds: float
-    ok: bool = True
-    note: str = ""
+    ok: bool
+    log: str = ""
 
 
-def jupyter_book_command(output: Path) -> list[str]:
-    exe = Path(sys.executable).with_name("jupyter-book")
-    cmd = [str(exe)] if exe.exists() else [sys.executable, "-m", "jupyter_book"]
-    return cmd + ["build", str(REPO), "--all", "-n", "-W", "--keep-going",
-                  "--path-output", str(output)]
+def fresh_copy(dest: Path, worktree: bool) -> Path:
+    if worktree:
+        files = subprocess.run(["git", "ls-files", "-co", "--exclude-standard", "-z"], cwd=REPO,
+                               capture_output=True, check=True).stdout.decode().split("\0")
+        for rel in filter(None, files):
+            src = REPO / rel
+            if src.is_file():
+                (dest / rel).parent.mkdir(parents=True, exist_ok=True)
+                shutil.copy2(src, dest / rel)
+    else:
+        subprocess.run(["git", "clone", "--quiet", str(REPO), str(dest)], check=True)
+    (dest / ".venv").symlink_to(REPO / ".venv", target_is_directory=True)
+    if (REPO / "node_modules").is_dir():
+        (dest / "node_modules").symlink_to(REPO / "node_modules", target_is_directory=True)
+    return dest
 
 
-def clean_build(output: Path) -> tuple[float, int, Path]:
-    """Remove ``output/_build`` and build the book there; return (seconds, rc, log)."""
-    build_dir = output / "_build"
-    if build_dir.exists():
-        shutil.rmtree(build_dir)
-    output.mkdir(parents=True, exist_ok=True)
-    log = output / "build_time.log"
-    cmd = jupyter_book_command(output)
-    print("building:", " ".join(cmd), flush=True)
+def environment(copy: Path, **extra: str) -> dict[str, str]:
+    env = dict(os.environ, MPLBACKEND="Agg", PYDEVD_DISABLE_FILE_VALIDATION="1",
+               PYTHONPATH=os.pathsep.join([str(copy / "src"), *filter(None, [os.environ.get("PYTHONPATH")])]))
+    for name in ("COURSEKIT_CACHE_DIR", "COURSEKIT_NO_CACHE", "COURSEKIT_BOOK_OUTPUT",
+                 "COURSEKIT_REUSE_BUILD", "COURSEKIT_TEST_RUN"):
+        env.pop(name, None)
+    env.update(extra)
+    return env
+
+
+def clean(copy: Path) -> None:
+    shutil.rmtree(copy / "_build", ignore_errors=True)
+
+
+def run(name: str, cmd: list[str], cwd: Path, env: dict[str, str], log: Path) -> Step:
+    print(f"{name}: {' '.join(cmd)}", flush=True)
     with log.open("w", encoding="utf-8") as stream:
         start = time.perf_counter()
-        proc = subprocess.run(cmd, cwd=REPO, env=os.environ.copy(), stdout=stream,
-                              stderr=subprocess.STDOUT, text=True)
+        proc = subprocess.run(cmd, cwd=cwd, env=env, stdout=stream, stderr=subprocess.STDOUT)
         seconds = time.perf_counter() - start
-    return seconds, proc.returncode, log
+    step = Step(name, seconds, proc.returncode == 0, log.read_text(encoding="utf-8", errors="replace"))
+    print(f"  {seconds:7.2f} s  {'ok' if step.ok else f'FAILED (exit {proc.returncode})'}", flush=True)
+    return step
 
 
-def front_matter(text: str) -> dict:
-    """The YAML front matter of a Markdown file ({} if it has none)."""
-    import yaml
-
-    lines = text.splitlines()
-    if not lines or lines[0].strip() != "---":
-        return {}
-    for end, line in enumerate(lines[1:], start=1):
-        if line.strip() == "---":
-            data = yaml.safe_load("\n".join(lines[1:end]))
-            return data if isinstance(data, dict) else {}
-    return {}
-
-
-def text_notebook_reader():
-    """(name, function path -> NotebookNode) for MyST text notebooks, or None."""
-    try:
-        import jupytext
-    except ImportError:
-        pass
-    else:
-        return "jupytext", lambda path: jupytext.read(path, fmt="md:myst")
-    try:
-        from myst_nb.core.read import read_myst_markdown_notebook
-    except ImportError:
-        return None
-    return ("myst_nb reader (jupytext not installed)",
-            lambda path: read_myst_markdown_notebook(path.read_text(encoding="utf-8"),
-                                                     path=path))
+def baseline(copy: Path, scratch: Path, env: dict[str, str], logs: Path, label: str) -> tuple[Step, list[Step]]:
+    """Every notebook once, one after another, with nbconvert; from a clean _build."""
+    clean(copy)
+    jupyter = str(copy / ".venv" / "bin" / "jupyter")
+    steps = []
+    for nb in sorted((copy / "notebooks").glob("*.ipynb")):
+        cmd = [jupyter, "nbconvert", "--to", "notebook", "--execute",
+               f"--ExecutePreprocessor.timeout={NOTEBOOK_TIMEOUT}", "--output-dir", str(scratch),
+               str(nb.relative_to(copy))]
+        steps.append(run(f"  {label} {nb.name}", cmd, copy, env, logs / f"{label}-{nb.stem}.log"))
+    total = Step(label, sum(s.seconds for s in steps), all(s.ok for s in steps))
+    return total, steps
 
 
-def execute(nb, name: str, workdir: Path) -> Timing:
-    from nbclient import NotebookClient
-
-    client = NotebookClient(nb, timeout=NOTEBOOK_TIMEOUT, kernel_name="python3",
-                            resources={"metadata": {"path": str(workdir)}})
-    start = time.perf_counter()
-    try:
-        client.execute()
-    except Exception as exc:  # CellExecutionError, DeadKernelError, timeouts
-        first = str(exc).strip().splitlines()
-        return Timing(name, time.perf_counter() - start, ok=False,
-                      note=f"FAILED: {type(exc).__name__}: {first[0] if first else ''}"[:200])
-    return Timing(name, time.perf_counter() - start)
-
-
-def time_notebooks() -> tuple[list[Timing], list[str]]:
-    import nbformat
-
-    timings: list[Timing] = []
-    notes: list[str] = []
-    for path in sorted((REPO / "notebooks").glob("*.ipynb")):
-        rel = path.relative_to(REPO).as_posix()
-        print(f"executing {rel} ...", flush=True)
-        timings.append(execute(nbformat.read(path, as_version=4), rel, path.parent))
-
-    text_nbs = [p for p in sorted((REPO / "book").glob("*.md"))
-                if front_matter(p.read_text(encoding="utf-8")).get("file_format") == "mystnb"]
-    if text_nbs:
-        reader = text_notebook_reader()
-        if reader is None:
-            notes.append("skipped MyST-NB text notebooks (install jupytext to time them): "
-                         + ", ".join(p.relative_to(REPO).as_posix() for p in text_nbs))
-        else:
-            reader_name, read = reader
-            notes.append(f"MyST-NB text notebooks read with {reader_name}")
-            for path in text_nbs:
-                rel = path.relative_to(REPO).as_posix()
-                print(f"executing {rel} ...", flush=True)
-                timings.append(execute(read(path), rel, path.parent))
-    return timings, notes
+def report_failure(step: Step) -> None:
+    print(f"\n{step.name} FAILED; the last {LOG_TAIL_LINES} lines of its log:", file=sys.stderr)
+    print("\n".join(step.log.splitlines()[-LOG_TAIL_LINES:]), file=sys.stderr)
 
 
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
-    parser.add_argument("--output", type=Path, default=None,
-                        help="folder to build into (its _build/ is removed first); "
-                             "default: a temporary folder, deleted afterwards")
+    parser.add_argument("--worktree", action="store_true",
+                        help="copy the working tree (tracked and untracked, not ignored) "
+                             "instead of cloning the committed state")
+    parser.add_argument("--uncached-baseline", action="store_true",
+                        help="also time the baseline with the SymPy disk cache off")
+    parser.add_argument("--keep", type=Path, default=None,
+                        help="do the work in this folder and keep it (default: a temporary one)")
     args = parser.parse_args(argv)
 
-    os.environ["MPLBACKEND"] = "Agg"  # inherited by the build and by nbclient's kernels
-    os.environ.setdefault("PYDEVD_DISABLE_FILE_VALIDATION", "1")
-
-    temporary = args.output is None
-    output = (Path(tempfile.mkdtemp(prefix="coursekit-build-time-")) if temporary
-              else args.output.resolve())
+    work = Path(tempfile.mkdtemp(prefix="coursekit-build-time-")) if args.keep is None else args.keep
+    work.mkdir(parents=True, exist_ok=True)
+    copy, scratch, logs = work / "repo", work / "baseline-out", work / "logs"
+    shutil.rmtree(copy, ignore_errors=True)
+    scratch.mkdir(exist_ok=True)
+    logs.mkdir(exist_ok=True)
+    make = ["make", "-o", ".venv/.installed", "-o", "node_modules/.package-lock.json"]
     try:
-        build_seconds, rc, log = clean_build(output)
-        if rc != 0:
-            lines = log.read_text(encoding="utf-8", errors="replace").splitlines()
-            print("\n".join(lines[-LOG_TAIL_LINES:]), file=sys.stderr)
-            print(f"\nthe book build FAILED (exit code {rc}) after {build_seconds:.2f} s; "
-                  f"full log: {log}" + (" (deleted with the temporary folder)" if temporary
-                                        else ""), file=sys.stderr)
-            return 1
-        print(f"build finished in {build_seconds:.2f} s", flush=True)
-
-        timings, notes = time_notebooks()
+        fresh_copy(copy, args.worktree)
+        print(f"fresh copy of {REPO} in {copy} ({'working tree' if args.worktree else 'git clone'}); "
+              f"{os.cpu_count()} cores", flush=True)
+        env = environment(copy)
+        base, per_notebook = baseline(copy, scratch, env, logs, "baseline")
+        uncached = None
+        if args.uncached_baseline:
+            uncached, _ = baseline(copy, scratch, environment(copy, COURSEKIT_NO_CACHE="1"), logs,
+                                   "baseline-uncached")
+        clean(copy)
+        book = run("make book (clean)", [*make, "book"], copy, env, logs / "make-book.log")
+        if book.ok and "The book is built:" not in book.log:
+            book.ok = False
+        clean(copy)
+        test = run("make test (clean)", [*make, "test"], copy, env, logs / "make-test.log")
     finally:
-        if temporary:
-            shutil.rmtree(output, ignore_errors=True)
+        if args.keep is None:
+            shutil.rmtree(work, ignore_errors=True)
 
-    total = sum(t.seconds for t in timings)
-    width = max([len("sum of notebook times")] + [len(t.name) for t in timings])
+    failed = [s for s in [*per_notebook, book, test] if not s.ok]
+    for step in failed:
+        report_failure(step)
+    width = max(len(s.name.strip()) for s in per_notebook)
     print()
-    for note in notes:
-        print(note)
-    print(f"{'notebook':<{width}}  {'seconds':>8}")
-    print(f"{'-' * width}  {'-' * 8}")
-    for t in timings:
-        print(f"{t.name:<{width}}  {t.seconds:8.2f}" + (f"  {t.note}" if t.note else ""))
-    print(f"{'-' * width}  {'-' * 8}")
-    print(f"{'sum of notebook times':<{width}}  {total:8.2f}")
-    print(f"{'clean executed build':<{width}}  {build_seconds:8.2f}")
-    failed = [t.name for t in timings if not t.ok]
+    print(f"{'step':<{max(width, 32)}}  {'seconds':>8}")
+    for s in per_notebook:
+        print(f"{s.name.strip():<{max(width, 32)}}  {s.seconds:8.2f}")
+    rows = [("baseline: every notebook once, in order", base.seconds)]
+    if uncached is not None:
+        rows.append(("baseline without the SymPy disk cache", uncached.seconds))
+    rows += [("make book (clean)", book.seconds), ("make test (clean)", test.seconds)]
+    for name, seconds in rows:
+        print(f"{name:<{max(width, 32)}}  {seconds:8.2f}")
     if failed:
-        print(f"notebooks that failed on their own: {', '.join(failed)}")
-    ratio = f"{build_seconds / total:.2f}" if total > 0 else "n/a (no notebook was timed)"
-    print(f"build overhead ratio: {ratio}")
-    return 2 if failed else 0
+        print(f"FAILED: {', '.join(s.name.strip() for s in failed)}")
+    print(f"make test / baseline = {test.seconds / base.seconds:.2f} (aim <= {AIM_TEST})")
+    print(f"make book / baseline = {book.seconds / base.seconds:.2f} (aim <= {AIM_BOOK})")
+    return 1 if failed else 0
 
 
 if __name__ == "__main__":

@@ -1,8 +1,17 @@
-"""Shared fixtures: the repository root and one strict, executed build of the book.
+"""Shared fixtures: the repository root and one strict build of the book.
 
-The build runs once per test session (``jupyter-book build . -n -W --keep-going
---all``): ``tests/test_book_build.py`` asserts it passed with zero warnings, and
-the browser tests read its HTML.
+nbval's executed notebooks are written by the hook in the repository's top-level
+``conftest.py`` (a hook in this file would only see the tests under ``tests/``).
+
+**The book build** runs once per test session (the ``built_book`` fixture): it first
+waits until nbval has finished the notebooks it runs in this session (the top-level
+``conftest.py`` runs them first), then ``python -m coursekit.booktools build``
+executes any document whose executed copy (``_build/executed/``) is still missing or
+stale, stages the sources with the executed copies and runs
+``jupyter-book build <stage> -n -W --keep-going --all``. ``tests/test_book_build.py``
+asserts it passed with zero warnings, and the browser tests read its HTML. Under
+pytest-xdist the first worker to need it builds it; the others wait for that build
+and read its log.
 
 Environment variables (for developers; CI sets neither):
 
@@ -18,6 +27,9 @@ from __future__ import annotations
 
 import contextlib
 import functools
+import gzip
+import io
+import json
 import os
 import shutil
 import subprocess
@@ -49,12 +61,11 @@ class BookBuild:
         return self.output / "_build" / "screenshots"
 
 
-def jupyter_book_command(output: Path) -> list[str]:
-    exe = Path(sys.executable).with_name("jupyter-book")
-    cmd = [str(exe)] if exe.exists() else [sys.executable, "-m", "jupyter_book"]
-    cmd += ["build", str(ROOT), "-n", "-W", "--keep-going", "--all"]
-    if output.resolve() != ROOT:
-        cmd += ["--path-output", str(output)]
+def book_build_command(output: Path, root: Path = ROOT) -> list[str]:
+    """``python -m coursekit.booktools build`` for ``root``, into ``output/_build/html``."""
+    cmd = [sys.executable, "-m", "coursekit.booktools", "build", "--root", str(root)]
+    if output.resolve() != root.resolve():
+        cmd += ["--output", str(output)]
     return cmd
 
 
@@ -62,7 +73,7 @@ def build_book(output: Path) -> BookBuild:
     env = dict(os.environ, MPLBACKEND="Agg", PYDEVD_DISABLE_FILE_VALIDATION="1")
     start = time.perf_counter()
     proc = subprocess.run(
-        jupyter_book_command(output), cwd=ROOT, env=env,
+        book_build_command(output), cwd=ROOT, env=env,
         capture_output=True, text=True, timeout=1800,
     )
     seconds = time.perf_counter() - start
@@ -70,18 +81,74 @@ def build_book(output: Path) -> BookBuild:
                      proc.stdout + "\n" + proc.stderr, seconds, reused=False)
 
 
+def _build_once_per_run(output: Path) -> BookBuild:
+    """Under pytest-xdist, one build for all the workers of this run (a file lock; the
+    others read the first one's result); otherwise just :func:`build_book`."""
+    run = os.environ.get("PYTEST_XDIST_TESTRUNUID")
+    if not run:
+        return build_book(output)
+    import fcntl
+
+    folder = output / "_build"
+    folder.mkdir(parents=True, exist_ok=True)
+    result = folder / "book-build-result.json"
+    with open(folder / ".book-build.lock", "w") as lock:
+        fcntl.flock(lock, fcntl.LOCK_EX)
+        try:
+            try:
+                data = json.loads(result.read_text(encoding="utf-8"))
+            except (OSError, ValueError):
+                data = {}
+            if data.get("run") == run:
+                return BookBuild(output, output / "_build" / "html", data["returncode"],
+                                 data["log"], data["seconds"], reused=False)
+            build = build_book(output)
+            result.write_text(json.dumps({"run": run, "returncode": build.returncode,
+                                          "log": build.log, "seconds": build.seconds}),
+                              encoding="utf-8")
+            return build
+        finally:
+            fcntl.flock(lock, fcntl.LOCK_UN)
+
+
 @pytest.fixture(scope="session")
 def repo_root() -> Path:
     return ROOT
 
 
+#: How long the book build waits for nbval to finish this run's notebooks.
+NBVAL_WAIT_SECONDS = 1200
+
+
+def _wait_for_nbval(session: pytest.Session) -> None:
+    """Wait until nbval has finished every notebook it runs in this session (on any
+    pytest-xdist worker): each one's executed copy is fresh, or its record says it failed
+    in this run. Without that, the build would execute the pending ones a second time."""
+    from coursekit import booktools
+
+    run = os.environ.get("COURSEKIT_TEST_RUN")
+    pending = set()
+    for item in session.items:
+        if type(item).__name__ == "IPyNbCell":
+            path = Path(str(item.fspath)).resolve()
+            if path.is_relative_to(ROOT):
+                pending.add(path.relative_to(ROOT).as_posix())
+    deadline = time.monotonic() + NBVAL_WAIT_SECONDS
+    while pending and time.monotonic() < deadline:
+        pending = {rel for rel in pending if not booktools.is_fresh(ROOT, rel)
+                   and (booktools.read_record(ROOT, rel) or {}).get("failed_in") != run}
+        if pending:
+            time.sleep(0.5)
+
+
 @pytest.fixture(scope="session")
-def built_book() -> BookBuild:
+def built_book(request: pytest.FixtureRequest) -> BookBuild:
     output = Path(os.environ.get("COURSEKIT_BOOK_OUTPUT", ROOT)).resolve()
     html_dir = output / "_build" / "html"
     if os.environ.get("COURSEKIT_REUSE_BUILD") == "1" and (html_dir / "index.html").is_file():
         return BookBuild(output, html_dir, None, "", 0.0, reused=True)
-    return build_book(output)
+    _wait_for_nbval(request.session)
+    return _build_once_per_run(output)
 
 
 # --------------------------------------------------------------- headless Chromium
@@ -144,9 +211,38 @@ def chromium():
 
 
 # --------------------------------------------------------------- loopback HTTP server
+#: What a static host (GitHub Pages, Read the Docs, nginx with gzip on) compresses.
+COMPRESSED_SUFFIXES = frozenset({".html", ".js", ".css", ".json", ".svg", ".txt", ".map", ".xml"})
+
+
+@functools.lru_cache(maxsize=512)
+def _gzipped(path: str, mtime_ns: int, size: int) -> bytes:
+    return gzip.compress(Path(path).read_bytes(), compresslevel=6, mtime=0)
+
+
 class _QuietHandler(SimpleHTTPRequestHandler):
+    """Serves files like a static web host: text assets gzip-compressed when the
+    browser accepts it (so the bytes a page transfers are those a reader downloads),
+    fonts and images as they are. No request log."""
+
     def log_message(self, format: str, *args: Any) -> None:  # noqa: A002
         pass
+
+    def send_head(self):  # type: ignore[no-untyped-def]
+        path = self.translate_path(self.path)
+        accepts = "gzip" in self.headers.get("Accept-Encoding", "")
+        if not (accepts and os.path.isfile(path) and Path(path).suffix in COMPRESSED_SUFFIXES):
+            return super().send_head()
+        stat = os.stat(path)
+        body = _gzipped(path, stat.st_mtime_ns, stat.st_size)
+        self.send_response(200)
+        self.send_header("Content-Type", self.guess_type(path))
+        self.send_header("Content-Encoding", "gzip")
+        self.send_header("Content-Length", str(len(body)))
+        self.send_header("Last-Modified", self.date_time_string(int(stat.st_mtime)))
+        self.send_header("Vary", "Accept-Encoding")
+        self.end_headers()
+        return io.BytesIO(body)
 
 
 @contextlib.contextmanager
@@ -164,3 +260,28 @@ def serve_directory(directory: Path, name: str = "book-http") -> Iterator[str]:
         server.shutdown()
         server.server_close()
         thread.join(timeout=10)
+
+
+# --------------------------------------------------------------- page weights, at the end
+def pytest_terminal_summary(terminalreporter: Any) -> None:
+    """The weight of every page the browser tests loaded (``record_property("page_weight")``
+    of ``tests/test_browser.py``; under pytest-xdist the reports carry it here)."""
+    rows = []
+    for outcome in ("passed", "failed"):
+        for report in terminalreporter.stats.get(outcome, []):
+            for name, value in getattr(report, "user_properties", ()):
+                if name == "page_weight":
+                    rows.append(value)
+    if not rows:
+        return
+    mb = lambda n: f"{n / 1e6:6.2f}"  # noqa: E731
+    width = max(len(r["page"]) for r in rows)
+    write = terminalreporter.write_line
+    terminalreporter.section("page weights (MB): every byte a first visit loads, shared assets included")
+    write(f"{'page':<{width}}  {'transferred':>11}  {'decoded':>7}  {'own':>6}  {'shared':>6}  requests")
+    for r in sorted(rows, key=lambda r: r["page"]):
+        write(f"{r['page']:<{width}}  {mb(r['transferred']):>11}  {mb(r['decoded']):>7}  "
+              f"{mb(r['own_decoded'])}  {mb(r['shared_decoded'])}  {r['requests']:>8}")
+    write("transferred: as sent by a static host that gzips text (the test server does); decoded: "
+          "the files' own size; own: the page and files outside _static/; shared: _static/ and "
+          "the search index, cached after the first page")

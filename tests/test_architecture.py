@@ -28,8 +28,9 @@ LAYERS = (
     "views", "claimsets", "claims", "studies", "sim", "design", "plants", "models",
     "params", "sources", "metrics", "numerics", "validators",
 )
-#: Top-level modules outside the layers: the command line and the Sphinx extension.
-ON_TOP = ("__main__", "sphinx_offline")
+#: Top-level modules outside the layers: the command line, the Sphinx extension and the
+#: book build driver.
+ON_TOP = ("__main__", "sphinx_offline", "booktools")
 
 MAX_LINES = 500
 LONG_MODULE_REASON = "over 500 lines because"

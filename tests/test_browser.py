@@ -11,10 +11,20 @@ the test loads the page from a local HTTP server and fails if
   book's own ``_static/mathjax/`` folder;
 * an image did not load;
 * an internal link points to a file missing from the build, or to an anchor
-  (``#id``) missing from its target page.
+  (``#id``) missing from its target page;
+* the page weighs too much: every byte it loads, shared assets included (theme,
+  MathJax, plotly.js, fonts), over 5 MB, either as transferred (the test server
+  compresses text like a static web host) or as decoded on disk; the explorer page
+  (``notebooks/05_root_locus_design.html``) over 3 MB transferred, or over 3 MB of its
+  own (its HTML and the files outside ``_static/`` it loads).
+
+Each page's weight is recorded, and ``tests/conftest.py`` prints the table at the end
+of the run.
 
 Each content page is saved as a full-page screenshot in
-``_build/screenshots/`` (``book/intro.html`` -> ``book__intro.png``).
+``_build/screenshots/`` (``book/intro.html`` -> ``book__intro.png``), drawn at 3/4 scale
+(the 1280 px wide layout as a 960 px wide image: readable, and a third cheaper to
+draw than at full scale; the pages of the book are up to 36,000 px tall).
 ``index.html`` (a redirect written by Jupyter Book) is checked to land on the
 root page, and any built page not in ``_toc.yml`` is checked too.
 
@@ -41,6 +51,7 @@ ROOT = Path(__file__).resolve().parent.parent
 
 from conftest import CHROMIUM_ARGS, CHROMIUM_PATH, Chromium, serve_directory  # noqa: E402,F401
 VIEWPORT = {"width": 1280, "height": 900}
+SCREENSHOT_SCALE = 0.75   # device pixels per CSS pixel: the layout is the same
 TIMEOUT_MS = 20_000
 MATHJAX_START_TIMEOUT_MS = 5_000
 
@@ -54,6 +65,14 @@ MATHJAX_DIR = "_static/mathjax/"
 MATHJAX_ENTRY = MATHJAX_DIR + "tex-chtml.js"
 
 pytestmark = pytest.mark.browser
+
+#: Budgets in bytes (issue 14): every page, all it loads; the explorer page.
+PAGE_BUDGET_BYTES = 5_000_000
+EXPLORER_PAGE = "notebooks/05_root_locus_design.html"
+EXPLORER_BUDGET_BYTES = 3_000_000
+EXPLORER_OWN_BUDGET_BYTES = 3_000_000
+#: Where the site's shared assets live (loaded by every page, cached by the browser).
+SHARED_PREFIXES = ("_static/", "searchindex.js")
 
 
 # --------------------------------------------------------------------------- pages
@@ -182,9 +201,55 @@ def site(built_book: Any):
 class PageReport:
     rel: str
     problems: list[str] = field(default_factory=list)
+    #: every resource the page loaded (the page itself first): path -> (transferred, decoded)
+    resources: dict[str, tuple[int, int]] = field(default_factory=dict)
 
     def add(self, kind: str, detail: str) -> None:
         self.problems.append(f"[{kind}] {detail}")
+
+    def weight(self) -> dict[str, Any]:
+        """Bytes transferred (compressed, with headers) and decoded, in total, for the
+        page's own files and for the shared assets."""
+        def total(keys: list[str], i: int) -> int:
+            return sum(self.resources[k][i] for k in keys)
+
+        shared = [k for k in self.resources if k.startswith(SHARED_PREFIXES)]
+        own = [k for k in self.resources if k not in shared]
+        return {"page": self.rel, "requests": len(self.resources),
+                "transferred": total(list(self.resources), 0), "decoded": total(list(self.resources), 1),
+                "own_decoded": total(own, 1), "shared_decoded": total(shared, 1),
+                "largest": sorted(((v[1], k) for k, v in self.resources.items()), reverse=True)[:3]}
+
+
+def _weigh(responses: list[Any], base: str, report: PageReport) -> None:
+    for response in responses:
+        url = response.url.split("#", 1)[0].split("?", 1)[0]
+        if not url.startswith(base) or response.status >= 300:
+            continue
+        try:
+            sizes = response.request.sizes()
+            decoded = len(response.body())
+        except Exception as exc:  # noqa: BLE001 - a response the browser dropped
+            report.add("weight", f"could not measure {url}: {exc}")
+            continue
+        transferred = sizes["responseBodySize"] + sizes["responseHeadersSize"]
+        report.resources[url[len(base):] or "index.html"] = (transferred, decoded)
+
+
+def _check_weight(report: PageReport) -> None:
+    w = report.weight()
+    mb = lambda n: f"{n / 1e6:.2f} MB"  # noqa: E731
+    largest = ", ".join(f"{k} {mb(n)}" for n, k in w["largest"])
+    if w["transferred"] > PAGE_BUDGET_BYTES or w["decoded"] > PAGE_BUDGET_BYTES:
+        report.add("weight", f"the page loads {mb(w['transferred'])} transferred, {mb(w['decoded'])} "
+                             f"decoded, over the {mb(PAGE_BUDGET_BYTES)} budget (largest: {largest})")
+    if report.rel == EXPLORER_PAGE:
+        if w["transferred"] > EXPLORER_BUDGET_BYTES:
+            report.add("weight", f"the explorer page loads {mb(w['transferred'])} transferred, over "
+                                 f"its {mb(EXPLORER_BUDGET_BYTES)} budget (largest: {largest})")
+        if w["own_decoded"] > EXPLORER_OWN_BUDGET_BYTES:
+            report.add("weight", f"the explorer page's own files are {mb(w['own_decoded'])}, over "
+                                 f"{mb(EXPLORER_OWN_BUDGET_BYTES)}")
 
 
 _MATH_JS = r"""
@@ -393,7 +458,7 @@ def check_page(browser: Any, site: Site, rel: str, *, screenshot_dir: Path | Non
     """Load ``rel`` in a fresh browser context and run every check on it."""
     report = PageReport(rel)
     base = site.url("")
-    context = browser.new_context(viewport=VIEWPORT)
+    context = browser.new_context(viewport=VIEWPORT, device_scale_factor=SCREENSHOT_SCALE)
     blocked: set[str] = set()
 
     def route(route: Any) -> None:
@@ -425,7 +490,10 @@ def check_page(browser: Any, site: Site, rel: str, *, screenshot_dir: Path | Non
             return
         report.add("request", f"request failed ({request.failure}): {request.url}")
 
+    responses: list[Any] = []
+
     def on_response(response: Any) -> None:
+        responses.append(response)
         if response.status >= 400:
             report.add("http", f"HTTP {response.status} for {response.url}")
 
@@ -445,6 +513,8 @@ def check_page(browser: Any, site: Site, rel: str, *, screenshot_dir: Path | Non
         if screenshot_dir is not None:
             screenshot_dir.mkdir(parents=True, exist_ok=True)
             page.screenshot(path=str(screenshot_dir / screenshot_name(rel)), full_page=True)
+        if expect_url is None:  # a redirect's first document is gone once it navigates
+            _weigh(responses, base, report)
     except Exception as exc:  # a timeout or a crashed page: report it with the rest
         report.add("browser", f"{type(exc).__name__}: {exc}")
     finally:
@@ -466,14 +536,22 @@ def _fail_if_problems(reports: list[PageReport]) -> None:
 
 
 @pytest.mark.parametrize("rel", TOC_PAGES + GENERATED_PAGES)
-def test_page(rel: str, site: Site, chromium: Chromium, built_book: Any) -> None:
-    """No errors, math typeset, images loaded, links and anchors resolve; screenshot."""
+def test_page(rel: str, site: Site, chromium: Chromium, built_book: Any,
+              record_property: Any) -> None:
+    """No errors, math typeset, images loaded, links and anchors resolve, weight within
+    budget; screenshot."""
     site.require()
     browser = chromium.require()
     assert (site.html_dir / rel).is_file(), (
         f"{rel} is listed in _toc.yml but is not in the build ({site.html_dir})")
     shots = None if rel in GENERATED_PAGES else built_book.screenshots_dir
-    _fail_if_problems([check_page(browser, site, rel, screenshot_dir=shots)])
+    report = check_page(browser, site, rel, screenshot_dir=shots)
+    if report.resources:
+        record_property("page_weight", report.weight())
+        _check_weight(report)
+    else:
+        report.add("weight", "no response was measured")
+    _fail_if_problems([report])
 
 
 def test_index_redirects_to_root_page(site: Site, chromium: Chromium) -> None:
@@ -495,4 +573,6 @@ def test_pages_not_in_toc(site: Site, chromium: Chromium, built_book: Any) -> No
     extra = [rel for rel in built_pages(site.html_dir) if rel not in listed]
     reports = [check_page(browser, site, rel, screenshot_dir=built_book.screenshots_dir)
                for rel in extra]
+    for report in reports:
+        _check_weight(report)
     _fail_if_problems(reports)

@@ -1,10 +1,16 @@
 """Tests for the command line, ``python -m coursekit audit``.
 
-Each behaviour is checked twice where it is cheap to: in a subprocess
-(``sys.executable -m coursekit``, the way the Makefile and CI call it) and
-in-process through :func:`coursekit.__main__.main` with ``capsys``. Exit
-status 1 (a computed verdict that disagrees with the book) can only be
-provoked in-process, by swapping in a registry with a drifting claim.
+A real process (``sys.executable -m coursekit``, the way the Makefile and CI call it)
+checks what only a process shows: the entry point, the exit status reaching the shell
+(0 for the full audit, 2 for a selection that matches nothing), stdout and stderr kept
+apart, the text of the full audit and JSON with non-ASCII text, as printed through a
+real stdout (its encoding). Each run imports the package and audits in a fresh
+interpreter, so there is one per behaviour; the rest (the full JSON's content,
+filters, bad usage, ``--help``, ``--version``) is checked in-process through
+:func:`coursekit.__main__.main` with ``capsys``, where argparse's exits arrive as
+``SystemExit``. Exit status 1 (a computed
+verdict that disagrees with the book) can only be provoked in-process, by swapping in
+a registry with a drifting claim.
 """
 
 from __future__ import annotations
@@ -48,6 +54,17 @@ def run_main(capsys, *args: str) -> tuple[int, str, str]:
     return code, out, err
 
 
+_FULL_AUDITS: dict[tuple[str, ...], tuple[int, str, str]] = {}
+
+
+def run_main_on_the_registry(capsys, *args: str) -> tuple[int, str, str]:
+    """:func:`run_main` with the real registry, once per distinct argument list (each full
+    audit recomputes every claim; the tests that swap the registry call run_main)."""
+    if args not in _FULL_AUDITS:
+        _FULL_AUDITS[args] = run_main(capsys, *args)
+    return _FULL_AUDITS[args]
+
+
 def registry_ids(**select) -> list[str]:
     return [c.id for c in default_registry().select(**select)]
 
@@ -71,83 +88,24 @@ class TestSubprocess:
     def test_audit_text_is_the_audit_table(self) -> None:
         proc = run_cli("audit")
         assert proc.stdout == audit_table().to_text() + "\n"
-        proc = run_cli("audit", "--source", "teles2019", "--prefix", "prop.eq9")
-        assert proc.stdout == audit_table(source="teles2019", prefix="prop.eq9").to_text() + "\n"
 
-    def test_source_choices_are_the_book_sources(self) -> None:
-        proc = run_cli("audit", "--help")
-        assert proc.returncode == 0
-        assert "{" + ",".join(SOURCES) + "}" in proc.stdout
-
-    def test_audit_json(self) -> None:
-        proc = run_cli("audit", "--json")
+    def test_json_through_a_real_stdout(self) -> None:
+        # twip.eq102's claims carry non-ASCII text (the JSON is written with ensure_ascii=False)
+        proc = run_cli("audit", "--json", "--prefix", "twip.eq102")
         assert proc.returncode == 0, proc.stderr
         data = json.loads(proc.stdout, parse_constant=_reject_constant)
-        assert isinstance(data, list) and data
-        for obj in data:
-            assert isinstance(obj, dict)
-            assert list(obj) == CONTRACT_FIELDS
-            assert obj["verdict"] in VERDICTS
-        assert [o["id"] for o in data] == registry_ids()
+        assert [o["id"] for o in data] == registry_ids(prefix="twip.eq102")
+        assert all(list(o) == CONTRACT_FIELDS and o["verdict"] in VERDICTS for o in data)
+        assert any(ord(c) > 127 for c in proc.stdout), "no non-ASCII text to check the encoding on"
+        assert proc.stdout == json.dumps(data, indent=2, ensure_ascii=False) + "\n"
 
-    def test_audit_json_values(self) -> None:
-        data = {o["id"]: o for o in json.loads(run_cli("audit", "--json").stdout)}
-        jp = data["twip.table3.j_p"]
-        assert jp["source"] == "cintra2021" and jp["where"] == "Table 3"
-        assert jp["published"] == pytest.approx(0.0039)
-        assert jp["recomputed"] == pytest.approx(0.850 * (0.075 + 0.160) ** 2 / 12, rel=1e-9)
-        assert jp["tolerance"] == {"rel": 0.0, "abs": pytest.approx(0.00005)}
-        assert jp["verdict"] == "reproduced" and jp["cause"] is None
-        c = data["prop.s31.c"]
-        assert c["verdict"] == "differs" and c["cause"] == "arithmetic"
-        assert c["recomputed"] == pytest.approx(0.003581, rel=1e-4)
-        k = data["prop.s31.k"]
-        assert k["verdict"] == "not-checkable" and k["recomputed"] is None and k["tolerance"] is None
 
-    def test_source_filter(self) -> None:
-        proc = run_cli("audit", "--source", "teles2019", "--json")
-        assert proc.returncode == 0, proc.stderr
-        data = json.loads(proc.stdout)
-        assert data
-        assert {o["source"] for o in data} == {"teles2019"}
-        assert [o["id"] for o in data] == registry_ids(source="teles2019")
-
-    def test_unknown_source_exits_2(self) -> None:
-        proc = run_cli("audit", "--source", "nobody")
-        assert proc.returncode == 2
-        assert "nobody" in proc.stderr
-        assert proc.stdout == ""
-
-    def test_prefix_filter(self) -> None:
-        proc = run_cli("audit", "--prefix", "twip.eq62.uniform_rectangle", "--json")
-        assert proc.returncode == 0, proc.stderr
-        data = json.loads(proc.stdout)
-        assert [o["id"] for o in data] == ["twip.eq62.uniform_rectangle"]
-        assert data[0]["verdict"] == "differs" and data[0]["cause"] == "model"
-        assert data[0]["recomputed"] == pytest.approx(0.850 * (0.075**2 + 0.160**2) / 12, rel=1e-9)
-
-    @pytest.mark.parametrize("prefix", ["nothing.here", "twip.eq999", "twip.table"])
-    def test_prefix_matching_nothing_exits_2(self, prefix: str) -> None:
-        proc = run_cli("audit", "--prefix", prefix)
+    def test_prefix_matching_nothing_exits_2(self) -> None:
+        # main's own return value (not an argparse exit) reaches the shell
+        proc = run_cli("audit", "--prefix", "nothing.here")
         assert proc.returncode == 2
         assert "no claims match" in proc.stderr
         assert proc.stdout == ""
-
-    @pytest.mark.parametrize("prefix", ["", "."])
-    def test_empty_prefix_is_bad_usage(self, prefix: str) -> None:
-        # Bad usage exits 2 with a message, not 1 with a traceback.
-        proc = run_cli("audit", "--prefix", prefix)
-        assert proc.returncode == 2, proc.stderr
-        assert "prefix" in proc.stderr
-        assert "Traceback" not in proc.stderr
-
-    def test_no_command_exits_2(self) -> None:
-        assert run_cli().returncode == 2
-
-    def test_version(self) -> None:
-        proc = run_cli("--version")
-        assert proc.returncode == 0
-        assert proc.stdout.strip() == f"coursekit {coursekit.__version__}"
 
 
 def _reject_constant(name: str):
@@ -161,32 +119,59 @@ def _reject_constant(name: str):
 
 class TestMain:
     def test_audit_table(self, capsys) -> None:
-        code, out, err = run_main(capsys, "audit")
+        code, out, err = run_main_on_the_registry(capsys, "audit")
         assert code == 0, err
         assert "twip.table3.j_p" in out
         assert audit_table().summary() in out
         for cid in registry_ids():
             assert cid in out
 
+    def test_filtered_text_is_the_audit_table(self, capsys) -> None:
+        code, out, err = run_main(capsys, "audit", "--source", "teles2019", "--prefix", "prop.eq9")
+        assert code == 0, err
+        assert out == audit_table(source="teles2019", prefix="prop.eq9").to_text() + "\n"
+
+    def test_source_choices_are_the_book_sources(self, capsys) -> None:
+        code, out, _ = run_main(capsys, "audit", "--help")
+        assert code == 0
+        assert "{" + ",".join(SOURCES) + "}" in out
+
     def test_audit_json(self, capsys) -> None:
-        code, out, err = run_main(capsys, "audit", "--json")
+        code, out, err = run_main_on_the_registry(capsys, "audit", "--json")
         assert code == 0, err
         data = json.loads(out, parse_constant=_reject_constant)
+        assert isinstance(data, list) and data
         assert [list(o) for o in data] == [CONTRACT_FIELDS] * len(data)
         assert [o["id"] for o in data] == registry_ids()
         assert {o["verdict"] for o in data} <= VERDICTS
 
+    def test_audit_json_values(self, capsys) -> None:
+        data = {o["id"]: o for o in json.loads(run_main_on_the_registry(capsys, "audit", "--json")[1])}
+        jp = data["twip.table3.j_p"]
+        assert jp["source"] == "cintra2021" and jp["where"] == "Table 3"
+        assert jp["published"] == pytest.approx(0.0039)
+        assert jp["recomputed"] == pytest.approx(0.850 * (0.075 + 0.160) ** 2 / 12, rel=1e-9)
+        assert jp["tolerance"] == {"rel": 0.0, "abs": pytest.approx(0.00005)}
+        assert jp["verdict"] == "reproduced" and jp["cause"] is None
+        c = data["prop.s31.c"]
+        assert c["verdict"] == "differs" and c["cause"] == "arithmetic"
+        assert c["recomputed"] == pytest.approx(0.003581, rel=1e-4)
+        k = data["prop.s31.k"]
+        assert k["verdict"] == "not-checkable" and k["recomputed"] is None and k["tolerance"] is None
+
     def test_json_verdicts_match_evaluation(self, capsys) -> None:
-        _, out, _ = run_main(capsys, "audit", "--json")
+        _, out, _ = run_main_on_the_registry(capsys, "audit", "--json")
         expected = {r.claim.id: r.computed_verdict for r in default_registry().evaluate()}
         assert {o["id"]: o["verdict"] for o in json.loads(out)} == expected
 
-    def test_source_filter(self, capsys) -> None:
-        code, out, _ = run_main(capsys, "audit", "--source", "cintra2021", "--json")
-        assert code == 0
+    @pytest.mark.parametrize("source", SOURCES)
+    def test_source_filter(self, capsys, source: str) -> None:
+        code, out, err = run_main(capsys, "audit", "--source", source, "--json")
+        assert code == 0, err
         data = json.loads(out)
-        assert {o["source"] for o in data} == {"cintra2021"}
-        assert [o["id"] for o in data] == registry_ids(source="cintra2021")
+        assert data
+        assert {o["source"] for o in data} == {source}
+        assert [o["id"] for o in data] == registry_ids(source=source)
 
     def test_source_and_prefix_together(self, capsys) -> None:
         code, out, _ = run_main(capsys, "audit", "--source", "teles2019", "--prefix", "twip")
@@ -202,14 +187,37 @@ class TestMain:
         assert "nobody" in err and out == ""
 
     def test_prefix(self, capsys) -> None:
-        code, out, _ = run_main(capsys, "audit", "--prefix", "twip.eq62.uniform_rectangle", "--json")
-        assert code == 0
-        assert [o["id"] for o in json.loads(out)] == ["twip.eq62.uniform_rectangle"]
+        code, out, err = run_main(capsys, "audit", "--prefix", "twip.eq62.uniform_rectangle", "--json")
+        assert code == 0, err
+        data = json.loads(out)
+        assert [o["id"] for o in data] == ["twip.eq62.uniform_rectangle"]
+        assert data[0]["verdict"] == "differs" and data[0]["cause"] == "model"
+        assert data[0]["recomputed"] == pytest.approx(0.850 * (0.075**2 + 0.160**2) / 12, rel=1e-9)
 
-    def test_prefix_matching_nothing_exits_2(self, capsys) -> None:
-        code, out, err = run_main(capsys, "audit", "--prefix", "nothing.here")
+    @pytest.mark.parametrize("prefix", ["nothing.here", "twip.eq999", "twip.table"])
+    def test_prefix_matching_nothing_exits_2(self, capsys, prefix: str) -> None:
+        code, out, err = run_main(capsys, "audit", "--prefix", prefix)
         assert code == 2
-        assert "nothing.here" in err and out == ""
+        assert "no claims match" in err and prefix in err and out == ""
+
+    @pytest.mark.parametrize("prefix", ["", "."])
+    def test_empty_prefix_is_bad_usage(self, capsys, prefix: str) -> None:
+        # Bad usage exits 2 with a message, not 1 with a traceback (run_main lets
+        # anything but SystemExit propagate, so a traceback would fail this test).
+        code, out, err = run_main(capsys, "audit", "--prefix", prefix)
+        assert code == 2, err
+        assert "prefix" in err and out == ""
+        assert "Traceback" not in err
+
+    def test_no_command_exits_2(self, capsys) -> None:
+        code, _, err = run_main(capsys)
+        assert code == 2
+        assert "command" in err
+
+    def test_version(self, capsys) -> None:
+        code, out, _ = run_main(capsys, "--version")
+        assert code == 0
+        assert out.strip() == f"coursekit {coursekit.__version__}"
 
 
 # --------------------------------------------------------------------------

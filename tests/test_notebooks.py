@@ -3,8 +3,9 @@
 from __future__ import annotations
 
 import json
-import re
 import os
+import re
+import shutil
 import subprocess
 import sys
 from pathlib import Path
@@ -42,11 +43,11 @@ def test_notebook_starts_with_version_guard(path: Path) -> None:
     assert "expect_version" in "".join(first_code["source"])
 
 
-def _stale_copy(tmp_path: Path) -> Path:
-    """A copy of chapter 1 with one stored text output changed."""
-    src = ROOT / "notebooks" / "01_two_plants.ipynb"
-    nb = json.loads(src.read_text())
-    for cell in nb["cells"]:
+def _stale_copy(dest: Path) -> int:
+    """Chapter 1 up to its J_p table, with one stored text output of that table changed;
+    returns the number of code cells kept."""
+    nb = json.loads((ROOT / "notebooks" / "01_two_plants.ipynb").read_text())
+    for i, cell in enumerate(nb["cells"]):
         for out in cell.get("outputs", []):
             data = out.get("data", {})
             if "text/plain" in data and "J_p" in "".join(data["text/plain"]):
@@ -54,25 +55,89 @@ def _stale_copy(tmp_path: Path) -> Path:
                 data["text/plain"] = text.replace("0.0039118", "0.0041234")
                 data.pop("text/html", None)
                 assert "0.0041234" in data["text/plain"]
-                dest = tmp_path / "stale.ipynb"
+                nb["cells"] = nb["cells"][: i + 1]      # the stale cell is the last one run
                 dest.write_text(json.dumps(nb))
-                return dest
+                return sum(c["cell_type"] == "code" for c in nb["cells"])
     raise AssertionError("no J_p table output found to make stale")
 
 
-def test_nbval_fails_on_stale_outputs(tmp_path: Path) -> None:
-    stale = _stale_copy(tmp_path)
+def _good_notebook(dest: Path) -> None:
+    """Two cells that pass nbval; the second one's stored output is not compared, and
+    differs from what it prints, so its executed copy must show the fresh output."""
+    nb = {"nbformat": 4, "nbformat_minor": 5,
+          "metadata": {"kernelspec": {"name": "python3", "display_name": "Python 3",
+                                      "language": "python"}},
+          "cells": [
+              {"cell_type": "code", "id": "a1", "metadata": {}, "execution_count": 1,
+               "source": "x = 6 * 7\nx",
+               "outputs": [{"output_type": "execute_result", "execution_count": 1,
+                            "metadata": {}, "data": {"text/plain": "42"}}]},
+              {"cell_type": "markdown", "id": "m1", "metadata": {}, "source": "Between."},
+              {"cell_type": "code", "id": "a2", "metadata": {"tags": ["nbval-ignore-output"]},
+               "execution_count": 2, "source": "print('fresh', x + 1)",
+               "outputs": [{"output_type": "stream", "name": "stdout", "text": "stored\n"}]},
+          ]}
+    dest.write_text(json.dumps(nb))
+
+
+def test_nbval_fails_on_stale_outputs_and_keeps_only_passing_notebooks(tmp_path: Path) -> None:
+    """A stale stored output fails nbval (exactly that cell), and the hook of the top-level
+    conftest.py writes executed copies only of the notebooks that passed: the stale one's
+    old copy is removed, the good one's copy has the fresh outputs and the source's hash."""
+    from coursekit import booktools
+
+    book = tmp_path / "book"
+    (book / "notebooks").mkdir(parents=True)
+    shutil.copy(ROOT / "conftest.py", book / "conftest.py")      # the hook, for this book
+    n_stale = _stale_copy(book / "notebooks" / "stale.ipynb")
+    _good_notebook(book / "notebooks" / "good.ipynb")
+    old = booktools.executed_path(book, "notebooks/stale.ipynb")
+    old.parent.mkdir(parents=True)
+    old.write_text("{}")
+    old.with_name(old.name + ".json").write_text("{}")
+
     env = dict(os.environ, MPLBACKEND="Agg")
     proc = subprocess.run(
-        [sys.executable, "-m", "pytest", "-p", "no:cacheprovider", "-o", "addopts=",
+        [sys.executable, "-m", "pytest", "-p", "no:cacheprovider", "-p", "no:xdist", "-o", "addopts=",
          "--nbval", "--nbval-current-env",
          "--nbval-sanitize-with", str(ROOT / "tests" / "sanitize.cfg"),
-         "--rootdir", str(tmp_path), str(stale), "-q"],
-        cwd=tmp_path, env=env, capture_output=True, text=True, timeout=600,
+         "--rootdir", str(book), str(book / "notebooks"), "-q"],
+        cwd=book, env=env, capture_output=True, text=True, timeout=600,
     )
     assert proc.returncode == 1, proc.stdout[-3000:]
     # exactly the one cell whose stored output was edited fails
-    assert "1 failed" in proc.stdout, proc.stdout[-3000:]
+    assert f"1 failed, {n_stale - 1 + 2} passed" in proc.stdout, proc.stdout[-3000:]
+    assert "stale.ipynb::Cell 2" in proc.stdout, proc.stdout[-3000:]
+
+    assert not old.exists()                                   # the old copy is gone,
+    failed = booktools.read_record(book, "notebooks/stale.ipynb")  # and the record says why
+    assert failed["failed_in"] == os.environ["COURSEKIT_TEST_RUN"] and "environment" not in failed
+    assert not booktools.is_fresh(book, "notebooks/stale.ipynb")
+    assert booktools.is_fresh(book, "notebooks/good.ipynb")
+    record = booktools.read_record(book, "notebooks/good.ipynb")
+    assert record["executed_by"] == "nbval"
+    executed = json.loads(booktools.executed_path(book, "notebooks/good.ipynb").read_text())
+    code = [c for c in executed["cells"] if c["cell_type"] == "code"]
+    assert [c["execution_count"] for c in code] == [1, 2]
+    assert "".join(code[0]["outputs"][0]["data"]["text/plain"]) == "42"
+    assert code[0]["outputs"][0]["execution_count"] == 1
+    assert [(o["output_type"], o["name"], "".join(o["text"])) for o in code[1]["outputs"]] == [
+        ("stream", "stdout", "fresh 43\n")]
+    assert "".join(executed["cells"][1]["source"]) == "Between."     # the markdown is kept
+
+
+def test_errata_page_executes_and_is_kept_for_the_build() -> None:
+    """The MyST-NB page book/errata.md runs without errors or stderr (here, in parallel with
+    the notebooks, so that the book build finds its executed copy fresh)."""
+    from coursekit import booktools
+
+    results = booktools.execute_documents(ROOT, ["book/errata.md"], jobs=1, log=lambda *_: None)
+    assert all(r.ok for r in results), [r.error for r in results]
+    assert booktools.is_fresh(ROOT, "book/errata.md")
+    nb = json.loads(booktools.executed_path(ROOT, "book/errata.md").read_text())
+    outputs = [o for c in nb["cells"] if c["cell_type"] == "code" for o in c["outputs"]]
+    assert outputs and all(o["output_type"] != "error" for o in outputs)
+    assert not [o for o in outputs if o.get("name") == "stderr"], "stderr output on the errata page"
 
 
 # Stored outputs must hold on any machine: nbval compares every text output of a cell

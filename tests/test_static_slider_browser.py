@@ -7,8 +7,8 @@ per session by the ``built_book`` fixture of ``tests/conftest.py``) and checks t
 * plotly.js is loaded once, from the book's own ``_static/plotly/``, and every figure drew;
 * moving the first figure's slider (a click on one of its steps) changes the plotted
   root locus, the step response and the title, and the new data is the precomputed frame;
-* the page's own weight (its HTML and the files only it loads) stays under 3 MB;
-  plotly.js and the theme's assets are shared by the site and cached, and reported.
+* (the page's weight, shared assets included, is checked and reported with every other
+  page's by ``tests/test_browser.py``).
 
 Screenshots before and after are saved in ``_build/screenshots/`` (``05_slider_before.png``,
 ``05_slider_after.png``). Needs Chromium at ``/usr/bin/chromium`` and the ``playwright``
@@ -29,8 +29,6 @@ from conftest import CHROMIUM_ARGS, CHROMIUM_PATH, serve_directory  # noqa: F401
 pytestmark = pytest.mark.browser
 
 PAGE = "notebooks/05_root_locus_design.html"
-PLAIN_PAGE = "book/intro.html"  # a page without figures: what every page loads anyway
-PAGE_BUDGET_BYTES = 3_000_000
 TIMEOUT_MS = 20_000
 
 
@@ -125,18 +123,6 @@ _FRAME_JS = """
 }
 """
 
-_WEIGHT_JS = """
-() => {
-  const nav = performance.getEntriesByType('navigation')[0];
-  return {
-    page: nav ? (nav.decodedBodySize || nav.transferSize || 0) : 0,
-    resources: performance.getEntriesByType('resource').map(r => [r.name.split('?')[0],
-      r.decodedBodySize || r.encodedBodySize || 0]),
-  };
-}
-"""
-
-
 def _open(browser: Any, base: str, rel: str) -> tuple[Any, Any, _Watch]:
     context = browser.new_context(viewport={"width": 1280, "height": 900})
     page = context.new_page()
@@ -194,32 +180,3 @@ def test_static_slider_moves_the_figure(browser: Any, server: str, built_book: A
         assert not watch.problems, "\n".join(watch.problems)
     finally:
         context.close()
-
-
-def _weights(browser: Any, base: str, rel: str) -> tuple[int, dict[str, int]]:
-    context, page, watch = _open(browser, base, rel)
-    try:
-        page.wait_for_timeout(500)
-        w = page.evaluate(_WEIGHT_JS)
-        assert not watch.problems, "\n".join(watch.problems)
-        return int(w["page"]), {name: int(size) for name, size in w["resources"]}
-    finally:
-        context.close()
-
-
-def test_page_weight(browser: Any, server: str, built_book: Any, capsys: Any) -> None:
-    html, resources = _weights(browser, server, PAGE)
-    _plain_html, shared = _weights(browser, server, PLAIN_PAGE)
-    plotly = {k: v for k, v in resources.items() if "/_static/plotly/" in k}
-    own = {k: v for k, v in resources.items() if k not in shared and k not in plotly}
-    own_bytes = html + sum(own.values())
-    total = html + sum(resources.values())
-    with capsys.disabled():
-        print(f"\n{PAGE}: HTML {html / 1e6:.2f} MB; its own files {sum(own.values()) / 1e6:.2f} MB; "
-              f"plotly.js {sum(plotly.values()) / 1e6:.2f} MB (shared by the site, cached); "
-              f"theme, MathJax and other shared assets "
-              f"{(total - own_bytes - sum(plotly.values())) / 1e6:.2f} MB; first visit {total / 1e6:.2f} MB")
-    assert len(plotly) == 1, plotly
-    assert own_bytes < PAGE_BUDGET_BYTES, (
-        f"{PAGE} weighs {own_bytes / 1e6:.2f} MB of its own (HTML + files only it loads), "
-        f"over the {PAGE_BUDGET_BYTES / 1e6:.0f} MB budget: {sorted(own.items(), key=lambda kv: -kv[1])[:5]}")

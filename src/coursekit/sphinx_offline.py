@@ -31,7 +31,15 @@ Which bundle (first found; see :func:`plotly_bundle`):
 
 A bundle whose version differs from the plotly.js version the installed
 plotly Python package targets is a Sphinx warning (an error under ``-W``):
-the figures' JSON is written for that version.
+the figures' JSON is written for that version. ``make`` installs the basic bundle
+with ``npm ci`` from the repository's ``package.json``.
+
+**Font Awesome.** pydata-sphinx-theme puts ``_static/scripts/fontawesome.js``
+(1.5 MB, icons as SVG) on every page; its stylesheet already draws the same icons
+from the Font Awesome webfonts. This extension adds ``sphinx_templates/`` to the
+template path: its ``layout.html`` extends the theme's own layout and leaves out
+that one script tag (Sphinx's way to extend a theme's template, no fork). The
+Sphinx option ``coursekit_fontawesome_js = True`` keeps it.
 """
 
 from __future__ import annotations
@@ -156,8 +164,15 @@ def _logger() -> Any:
     return logging.getLogger(__name__)
 
 
+#: The templates this extension adds to Sphinx's template path (see the module docstring).
+TEMPLATES_DIR = Path(__file__).resolve().with_name("sphinx_templates")
+
+
 def _config_inited(app: Any, config: Any) -> None:
     config.mathjax_path = MATHJAX_ENTRY
+    config.templates_path = [*config.templates_path, str(TEMPLATES_DIR)]
+    config.html_context = {**config.html_context,
+                           "coursekit_fontawesome_js": bool(config.coursekit_fontawesome_js)}
     mathjax_path_check = mathjax_es5_dir()  # fail at start, not at the end of a long build
     del mathjax_path_check
     bundle = plotly_bundle(Path(app.confdir), config.coursekit_plotly_js or None)
@@ -231,6 +246,7 @@ def _dedupe_scripts(app: Any, pagename: str, templatename: str, context: dict[st
 
 def setup(app: Any) -> dict[str, Any]:
     app.add_config_value("coursekit_plotly_js", "", "html", types=[str])
+    app.add_config_value("coursekit_fontawesome_js", False, "html", types=[bool])
     app.connect("html-page-context", _add_plotly_script, priority=600)
     app.connect("html-page-context", _dedupe_scripts, priority=999)
     app.connect("config-inited", _config_inited, priority=900)

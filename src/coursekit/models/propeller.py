@@ -42,6 +42,7 @@ from functools import lru_cache
 import numpy as np
 import sympy as sp
 
+from coursekit.models.diskcache import disk_cached
 from coursekit.models.symbolic import equivalent, laplace_of_equation
 from coursekit.params import PropellerPendulumParams, validate_positive
 
@@ -135,6 +136,7 @@ def _first_order_system() -> tuple[sp.Expr, sp.Expr]:
 
 
 @lru_cache(maxsize=None)
+@disk_cached
 def linearize(operating_angle: sp.Expr | float = 0) -> sp.Eq:
     """First-order Taylor expansion of the equation of motion about an equilibrium.
 
@@ -161,6 +163,7 @@ def linearize(operating_angle: sp.Expr | float = 0) -> sp.Eq:
 
 
 @lru_cache(maxsize=None)
+@disk_cached
 def transfer_function(operating_angle: sp.Expr | float = 0) -> sp.Expr:
     """``Theta(s)/V(s)`` of the linearized model (zero initial conditions), Eq. (7).
 
@@ -178,6 +181,7 @@ def state_space(operating_angle: sp.Expr | float = 0) -> tuple[sp.Matrix, sp.Mat
 
 
 @lru_cache(maxsize=None)
+@disk_cached
 def _state_space(operating_angle: sp.Expr) -> tuple[sp.Matrix, sp.Matrix, sp.Matrix, sp.Matrix]:
     """``(A, B, C, D)`` with ``x = [theta, theta']``, ``u = V``, ``y = theta`` (Section 3.2).
 
@@ -210,6 +214,7 @@ def standard_form_matching() -> dict[sp.Symbol, sp.Expr]:
 
 
 @lru_cache(maxsize=1)
+@disk_cached
 def _standard_form_matching() -> dict[sp.Symbol, sp.Expr]:
     """Solve Eq. (7) = Eq. (8) coefficient by coefficient for ``J``, ``c`` and ``K_m``.
 
@@ -277,6 +282,7 @@ def _same(a: sp.Expr, b: sp.Expr) -> bool:
 
 
 @lru_cache(maxsize=None)
+@disk_cached
 def check_printed_equations() -> dict[str, EquationCheck]:
     """Every printed equation of Sections 3.1-3.2 against the derivation (exact)."""
     P = PUBLISHED

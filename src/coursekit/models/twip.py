@@ -48,6 +48,7 @@ from typing import Literal
 
 import sympy as sp
 
+from coursekit.models.diskcache import disk_cached
 from coursekit.models.symbolic import equivalent, laplace_of_equation, residual
 from coursekit.params import TwoWheeledPendulumParams
 from coursekit.sources import cintra2021
@@ -419,6 +420,7 @@ def _tf_from(eq57: sp.Eq, eq58: sp.Eq, x_of_u: sp.Expr) -> sp.Expr:
 # Running the derivation
 # --------------------------------------------------------------------------------------
 @lru_cache(maxsize=1)
+@disk_cached
 def derivation() -> dict[int, sp.Eq]:
     """Every equation of Chapter 4 as the course derives it, from first principles."""
     out: dict[int, sp.Eq] = {}
@@ -452,6 +454,7 @@ class StepCheck:
 
 
 @lru_cache(maxsize=None)
+@disk_cached
 def check(number: int) -> StepCheck:
     """Check one printed equation of Chapter 4."""
     if number in DEFINITIONS:
@@ -506,6 +509,7 @@ def equations_of_motion(form: Form = "corrected") -> tuple[sp.Eq, sp.Eq]:
     return _pair(form, 43, 44)
 
 
+@disk_cached
 def nonlinear_accelerations(form: Form = "corrected",
                             input_: Literal["torque", "wheel-acceleration"] = "wheel-acceleration"
                             ) -> dict[str, sp.Expr]:
@@ -546,6 +550,7 @@ def laplace_equations(form: Form = "corrected") -> tuple[sp.Eq, sp.Eq]:
 
 
 @lru_cache(maxsize=None)
+@disk_cached
 def transfer_function(form: Form = "corrected",
                       input_reference: InputReference = "ground",
                       input_quantity: InputQuantity = "wheel-rate",

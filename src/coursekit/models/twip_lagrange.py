@@ -22,11 +22,13 @@ import sympy as sp
 import sympy.physics.mechanics as me
 
 from coursekit.models import twip
+from coursekit.models.diskcache import disk_cached
 
 __all__ = ["equations_of_motion", "accelerations"]
 
 
 @lru_cache(maxsize=1)
+@disk_cached
 def _lagrange() -> tuple[list[sp.Expr], dict[sp.Basic, sp.Basic]]:
     q_x, q_th = me.dynamicsymbols("x theta_p")
     torque = me.dynamicsymbols("T_r")
@@ -76,6 +78,7 @@ def equations_of_motion() -> tuple[sp.Eq, sp.Eq]:
     return out[0], out[1]
 
 
+@disk_cached
 def accelerations() -> dict[str, sp.Expr]:
     """``x''`` and ``theta_p''`` solved from Lagrange's equations, as functions of
     the state and the torque."""

@@ -1,0 +1,176 @@
+"""Test-run hooks for the whole repository: nbval's executed notebooks, and the test order.
+
+**Executed notebooks.** nbval runs every notebook once in ``make test``. Its cell item
+keeps the fresh outputs of each cell it ran (``IPyNbCell.test_outputs``). When every
+code cell of a notebook passed (outputs compared, no error), the hook below writes the
+stored notebook with those fresh outputs and a fresh kernel's execution counts to
+``_build/executed/<path>.ipynb``, with a record of the source notebook's SHA-256 and of
+the environment key (:mod:`coursekit.booktools`). A notebook with a failing cell (an
+error, a differing output, a timeout) is not written: any older copy is removed and its
+record says it failed in this run. The book build (the ``built_book`` fixture of
+``tests/conftest.py``, and ``make book``) uses those copies, so no notebook is executed
+twice. ``--nbval-lax`` runs (outputs not compared) write nothing.
+
+**Order.** The notebooks run first, longest first, then two long test files, then the
+book and browser tests, then the other unit tests: with pytest-xdist (``make test``:
+``-n auto --dist loadfile``, each notebook's cells in order on one worker and kernel)
+both cores stay busy while the book waits for the notebooks it is built from.
+
+These hooks are here, at the top of the repository, because pytest applies a conftest's
+hooks only to the tests under its own folder: ``tests/conftest.py`` never sees the items
+of ``notebooks/``. Copies are written for notebooks under the folder of this file (the
+book's root); the test of the hook copies this file into a temporary book.
+"""
+
+from __future__ import annotations
+
+import copy
+import hashlib
+import json
+import os
+import time
+import uuid
+import warnings
+from collections.abc import Iterator
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+import pytest
+
+BOOK_ROOT = Path(__file__).resolve().parent
+#: One id for the whole test run, the same in every pytest-xdist worker (they inherit the
+#: environment of the controller, which sets it first).
+TEST_RUN = os.environ.setdefault("COURSEKIT_TEST_RUN", uuid.uuid4().hex)
+
+
+@dataclass
+class _NotebookRun:
+    """What nbval produced for one notebook so far in this session."""
+
+    source_sha256: str
+    started: float
+    outputs: dict[int, Any]       # cell number -> fresh outputs (None: skipped, keep stored)
+    failed: bool = False
+    done: bool = False
+
+
+_NOTEBOOK_RUNS: dict[str, _NotebookRun] = {}
+
+
+def _is_nbval_cell(item: pytest.Item) -> bool:
+    return type(item).__name__ == "IPyNbCell" and hasattr(item, "test_outputs")
+
+
+def _book_relative(item: pytest.Item) -> str | None:
+    path = Path(str(item.parent.fspath)).resolve()
+    try:
+        return path.relative_to(BOOK_ROOT).as_posix()
+    except ValueError:
+        return None
+
+
+def _executed_notebook(item: pytest.Item, run: _NotebookRun) -> Any:
+    """The stored notebook with nbval's fresh outputs and the execution counts of a
+    fresh kernel (nbval executes without history, so it reports none itself)."""
+    nb = copy.deepcopy(item.parent.nb)
+    count = 0
+    for number, cell in enumerate(c for c in nb.cells if c.cell_type == "code"):
+        fresh = run.outputs[number]
+        if fresh is not None:
+            cell.outputs = fresh
+        if not cell.source.strip():
+            cell.execution_count = None
+            continue
+        count += 1
+        cell.execution_count = count
+        for out in cell.outputs:
+            if out.get("output_type") == "execute_result":
+                out["execution_count"] = count
+    return nb
+
+
+def _finish_notebook(item: pytest.Item, rel: str, run: _NotebookRun) -> None:
+    from coursekit import booktools
+
+    run.done = True
+    if run.failed:
+        booktools.remove_executed(BOOK_ROOT, rel, failed_in=TEST_RUN)
+        return
+    try:
+        booktools.write_executed(BOOK_ROOT, rel, _executed_notebook(item, run), executed_by="nbval",
+                                 seconds=time.perf_counter() - run.started,
+                                 source_sha256=run.source_sha256)
+    except Exception as exc:  # noqa: BLE001 - the book build then executes it itself
+        booktools.remove_executed(BOOK_ROOT, rel)
+        warnings.warn(f"could not write the executed copy of {rel}: {type(exc).__name__}: {exc}",
+                      stacklevel=1)
+
+
+@pytest.hookimpl(hookwrapper=True)
+def pytest_runtest_makereport(item: pytest.Item, call: pytest.CallInfo) -> Iterator[None]:
+    """Collect each nbval cell's fresh outputs; write the notebook when all passed."""
+    outcome = yield
+    if not _is_nbval_cell(item) or item.config.option.nbval_lax:
+        return
+    rel = _book_relative(item)
+    if rel is None:
+        return
+    report = outcome.get_result()
+    run = _NOTEBOOK_RUNS.get(rel)
+    if run is None:
+        source = Path(str(item.parent.fspath))
+        run = _NOTEBOOK_RUNS[rel] = _NotebookRun(
+            hashlib.sha256(source.read_bytes()).hexdigest(), time.perf_counter(), {})
+    if run.done:
+        return
+    if report.failed or hasattr(report, "wasxfail"):    # an error, a diff, a timeout's xfail
+        run.failed = True
+    elif report.when == "call":
+        run.outputs[item.cell_num] = (None if report.skipped or item.test_outputs is None
+                                      else copy.deepcopy(item.test_outputs))
+    elif report.when == "setup" and report.skipped:
+        run.outputs[item.cell_num] = None              # skipped before it ran: keep stored
+    n_cells = sum(1 for c in item.parent.nb.cells if c.cell_type == "code")
+    if run.failed or (report.when == "teardown" and len(run.outputs) == n_cells):
+        _finish_notebook(item, rel, run)
+
+
+# ----------------------------------------------------------------------------- order
+def _expected_seconds(path: Path) -> float:
+    """How long nbval will take on a notebook: the last recorded time, else a guess."""
+    from coursekit import booktools
+
+    rel = path.resolve().relative_to(BOOK_ROOT).as_posix() if path.resolve().is_relative_to(BOOK_ROOT) else None
+    record = booktools.read_record(BOOK_ROOT, rel) if rel else None
+    if record and isinstance(record.get("seconds"), (int, float)):
+        return float(record["seconds"])
+    try:
+        return len(json.loads(path.read_text(encoding="utf-8"))["cells"]) / 4
+    except (OSError, ValueError, KeyError):
+        return 0.0
+
+
+def _is_book_test(item: pytest.Item) -> bool:
+    return item.get_closest_marker("book") is not None or item.get_closest_marker("browser") is not None
+
+
+@pytest.hookimpl(tryfirst=True)
+def pytest_collection_modifyitems(session: pytest.Session, config: pytest.Config,
+                                  items: list[pytest.Item]) -> None:
+    """The order of the module docstring (each notebook's cells keep theirs)."""
+    notebooks = [i for i in items if _is_nbval_cell(i)]
+    book = [i for i in items if not _is_nbval_cell(i) and _is_book_test(i)]
+    rest = [i for i in items if not _is_nbval_cell(i) and not _is_book_test(i)]
+    expected = {f: _expected_seconds(Path(f)) for f in {str(i.fspath) for i in notebooks}}
+    notebooks.sort(key=lambda i: -expected[str(i.fspath)])    # stable: cells keep their order
+    lead = {str(i.fspath) for i in rest                         # long files that need no book
+            if Path(str(i.fspath)).name in ("test_notebooks.py", "test_cli.py")}
+    first = [i for i in rest if str(i.fspath) in lead]
+    items[:] = notebooks + first + book + [i for i in rest if str(i.fspath) not in lead]
+
+
+def pytest_configure(config: pytest.Config) -> None:
+    # pytest-xdist would otherwise reorder the files by their number of tests
+    if hasattr(config.option, "loadscopereorder"):
+        config.option.loadscopereorder = False
