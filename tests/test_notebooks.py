@@ -140,11 +140,12 @@ def test_errata_page_executes_and_is_kept_for_the_build() -> None:
     assert not [o for o in outputs if o.get("name") == "stderr"], "stderr output on the errata page"
 
 
-# Stored outputs must hold on any machine: nbval compares every text output of a cell
-# that is not tagged to skip it, and the last bit of a binary float differs between
-# machines' numerical libraries. A base64 float array (plotly's "bdata", a typed array)
-# in a compared output is a failing test on someone else's machine.
-_NBVAL_SKIPS = {"nbval-ignore-output", "nbval-skip"}
+# Stored outputs must hold on any machine: the last bit of a binary float differs between
+# machines' numerical libraries, so no stored text output may carry a base64 float array
+# (plotly's "bdata", a typed array), whether or not nbval compares its cell. The static
+# explorer cells of chapter 5 are committed without outputs (they are tagged
+# nbval-ignore-output; the book is built from the notebooks nbval executes, and
+# tests/test_interactive.py checks every frame of the built figures against direct updates).
 _BINARY_FLOATS = (
     re.compile(r'"bdata"\s*:'),                       # plotly typed arrays
     re.compile(r'"dtype"\s*:\s*"f[48]"'),            # typed-array descriptors
@@ -152,13 +153,11 @@ _BINARY_FLOATS = (
 )
 
 
-def compared_text_outputs(nb: dict) -> list[tuple[int, str, str]]:
-    """``(cell index, mime type, text)`` of every output nbval compares."""
+def stored_text_outputs(nb: dict) -> list[tuple[int, str, str]]:
+    """``(cell index, mime type, text)`` of every stored output that is not an image."""
     out = []
     for i, cell in enumerate(nb["cells"]):
         if cell["cell_type"] != "code":
-            continue
-        if _NBVAL_SKIPS & set(cell.get("metadata", {}).get("tags", [])):
             continue
         for o in cell.get("outputs", []):
             items = dict(o.get("data", {}))
@@ -166,25 +165,26 @@ def compared_text_outputs(nb: dict) -> list[tuple[int, str, str]]:
                 items["stream"] = o.get("text", "")
             for mime, value in items.items():
                 if mime.startswith("image/"):
-                    continue  # nbval skips images
+                    continue  # images are binary by nature, and nbval skips them
                 text = "".join(value) if isinstance(value, list) else json.dumps(value)
                 out.append((i, mime, text))
     return out
 
 
 @pytest.mark.parametrize("path", NOTEBOOKS, ids=lambda p: p.name)
-def test_no_binary_floats_in_compared_outputs(path: Path) -> None:
+def test_no_binary_floats_in_stored_outputs(path: Path) -> None:
     nb = json.loads(path.read_text())
-    bad = [(i, mime, pat.pattern) for i, mime, text in compared_text_outputs(nb)
+    bad = [(i, mime, pat.pattern) for i, mime, text in stored_text_outputs(nb)
            for pat in _BINARY_FLOATS if pat.search(text)]
-    assert bad == [], (f"{path.name}: outputs that nbval compares carry binary floats "
-                       f"(round them before encoding, or tag the cell nbval-ignore-output and "
+    assert bad == [], (f"{path.name}: stored outputs carry binary floats (round them before "
+                       f"encoding as decimal text, or commit the cell without outputs and "
                        f"unit-test its data): {bad}")
 
 
 def test_binary_float_check_can_fail() -> None:
-    nb = {"cells": [{"cell_type": "code", "metadata": {}, "outputs": [
+    nb = {"cells": [{"cell_type": "code", "metadata": {"tags": ["nbval-ignore-output"]}, "outputs": [
         {"output_type": "display_data", "data": {"text/html": ['{"x": {"dtype": "f8", "bdata": "AAAA"}}']}}]}]}
-    assert compared_text_outputs(nb) and any(p.search(compared_text_outputs(nb)[0][2]) for p in _BINARY_FLOATS)
-    nb["cells"][0]["metadata"]["tags"] = ["nbval-ignore-output"]
-    assert compared_text_outputs(nb) == []
+    texts = stored_text_outputs(nb)
+    assert texts and any(p.search(texts[0][2]) for p in _BINARY_FLOATS)
+    nb["cells"][0]["outputs"] = [{"output_type": "stream", "name": "stdout", "text": "0.125\n"}]
+    assert not any(p.search(t) for _, _, t in stored_text_outputs(nb) for p in _BINARY_FLOATS)
