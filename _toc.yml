@@ -19,10 +19,11 @@ parts:
     chapters:
       - file: notebooks/05_root_locus_design
       - file: notebooks/06_discrete_pid
+      - file: notebooks/07_firmware_twin
   - caption: The propeller pendulum
     chapters:
-      - file: notebooks/07_propeller_model
-      - file: notebooks/08_propeller_tuning
+      - file: notebooks/09_propeller_model
+      - file: notebooks/10_propeller_tuning
   - caption: Reference
     chapters:
       - file: book/errata

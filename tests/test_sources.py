@@ -58,6 +58,10 @@ LABEL_STYLE = re.compile(rf"^{_LABEL}(?:, {_LABEL})*$")
 ROUND_NUMBERS: dict[float, str] = {
     0.5: "halves: T/2 of Tustin's rule and of Eqs. (94)-(95), half a unit in the last place, "
          "axis margins (hides Section 5.3's 0.5 s and Table 2's 0.5 Kcr, 0.5 Pcr)",
+    0.3: "line widths, alpha values, grid steps (hides Apêndice XI's speedKp = 0.300)",
+    0.25: "quarters: axis margins, quarter-second marks (hides Apêndice XI's ramp increments 0.25)",
+    1.5: "one and a half: figure heights, time marks (hides nothing used)",
+    0.0001: "tolerances (hides Apêndice XI's speedKi command step)",
     0.2: "grid and slider steps, 1-2-5 sample-time candidates",
     0.1: "tolerances, slider steps, a 10 % band, 1-2-5 candidates "
          "(hides Eq. (80)'s PI zero, Section 4.4's 0.1 and the ramp's 0.1)",
@@ -94,6 +98,8 @@ ALLOWED: tuple[Allowed, ...] = (
                             "sampleTime = 5000 µs (Apêndice XI) is written 5000e-6 there"),
     Allowed(0.6, ("views/*", "widgets.py", "interactive.py"),
             "figure layout (0.8 + 0.6 n inches, a y limit of 0.6), not Table 2's 0.6 Kcr or p1 = 0.6"),
+    Allowed(0.6, ("sim/twin.py",), "the tyres' friction coefficient the twin assumes (rubber on a floor), "
+                                   "not Table 2's 0.6 Kcr"),
     Allowed(0.85, ("views/*", "widgets.py", "interactive.py"),
             "a legend's framealpha, not Table 3's m_p = 0.850 kg"),
     Allowed(0.35, ("views/*", "widgets.py", "interactive.py"),
@@ -256,7 +262,8 @@ def test_every_published_number_is_well_formed(key: str, name: str, p: Published
         assert isinstance(p.value, tuple) and len(p.unit) == len(p.value)
     assert p.quantity.strip()
     numbers = p.numbers()
-    assert numbers or isinstance(p.value, str), f"{key}.{name} holds no number"
+    texts = isinstance(p.value, str) or (isinstance(p.value, tuple) and all(isinstance(v, str) for v in p.value))
+    assert numbers or texts, f"{key}.{name} holds no number (and is not the text of a listing)"
     assert all(math.isfinite(x) for x in numbers), f"{key}.{name}: {p.value!r}"
     assert not isinstance(p.value, list)
 

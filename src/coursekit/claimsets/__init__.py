@@ -13,17 +13,19 @@ from coursekit.claimsets import (
     discrete_loop,
     discrete_pid,
     parameters,
+    pid_theory,
     propeller_model,
     propeller_results,
     propeller_tuning,
     rootlocus_design,
     rootlocus_results,
+    twin,
     twip_model,
 )
 
 #: The chapters' claim modules, in book order.
-MODULES = (parameters, twip_model, rootlocus_design, rootlocus_results, discrete_pid, discrete_loop,
-           propeller_model, propeller_tuning, propeller_results)
+MODULES = (parameters, twip_model, pid_theory, rootlocus_design, rootlocus_results, discrete_pid,
+           discrete_loop, twin, propeller_model, propeller_tuning, propeller_results)
 
 
 def all_claims() -> list[Claim]:

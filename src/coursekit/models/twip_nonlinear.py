@@ -23,6 +23,7 @@ import sympy as sp
 from scipy.integrate import solve_ivp
 
 from coursekit.models import twip
+from coursekit.models.diskcache import disk_cached
 from coursekit.params import TwoWheeledPendulumParams
 
 __all__ = [
@@ -30,6 +31,7 @@ __all__ = [
     "ValidityStudy",
     "linear_tilt_coefficients",
     "linear_validity",
+    "pushed_dynamics",
     "simulate_fall",
     "tilt_acceleration",
 ]
@@ -59,6 +61,34 @@ def tilt_acceleration(form: twip.Form = "corrected",
     if len(sol) != 1:
         raise ValueError("Eqs. (43)-(44) do not determine the tilt acceleration uniquely")
     return sp.simplify(sol[0][thpp])
+
+
+@lru_cache(maxsize=None)
+@disk_cached
+def pushed_dynamics() -> dict[str, sp.Expr]:
+    """The corrected Eqs. (43)-(44) with a push, solved for the tilt acceleration and the torque.
+
+    A horizontal force ``F`` (symbol ``F``, positive along +x) acts at the chassis's
+    centre of mass: it adds ``F`` to the horizontal balance (44) and its moment
+    ``F l cos(theta)`` about the axle to (43). The input is the wheel's angular
+    acceleration relative to the chassis ``u`` (a stepper imposes it), so
+    ``x'' = R (u + theta'')``. Returns ``theta_pp`` and ``T_r`` (the torque of one
+    motor) as functions of ``theta, omega, u, F``; with ``F = 0`` ``theta_pp`` is
+    :func:`tilt_acceleration` ``("corrected", "chassis")``.
+    """
+    eq43, eq44 = twip.equations_of_motion("corrected")
+    force = sp.Symbol("F", real=True)
+    thpp, torque = sp.symbols("theta_pp T", real=True)
+    x_pp = twip.R * (_u + thpp)
+    pushed = (sp.Eq(eq43.lhs, eq43.rhs + force * twip.l * sp.cos(twip.theta)),
+              sp.Eq(eq44.lhs, eq44.rhs + force))
+    plain = {twip.theta.diff(twip.t, 2): thpp, twip.x.diff(twip.t, 2): x_pp}
+    plain2 = {twip.theta.diff(twip.t): _w, twip.T_r: torque}
+    residuals = [(e.lhs - e.rhs).subs(plain).subs(plain2).subs({twip.theta: _th}) for e in pushed]
+    sol = sp.solve(residuals, [thpp, torque], dict=True)
+    if len(sol) != 1:
+        raise ValueError("the pushed Eqs. (43)-(44) do not determine the accelerations uniquely")
+    return {"theta_pp": sp.simplify(sol[0][thpp]), "T_r": sp.simplify(sol[0][torque])}
 
 
 def linear_tilt_coefficients(params: TwoWheeledPendulumParams, form: twip.Form = "corrected",

@@ -10,6 +10,15 @@
   (:func:`~coursekit.sim.poles.loop_poles`), over many sample times, and the
   largest stable sample time.
 
+The digital twin of the robot (chapter 7):
+
+* :mod:`coursekit.sim.body`: the corrected nonlinear body with a kinematic wheel input and a push;
+* :mod:`coursekit.sim.imu`: the MPU-6050 as the firmware configures it (filter, quantization, noise);
+* :mod:`coursekit.sim.firmware`: the Arduino program of cintra2021 Apêndices XI-XVII, routine by routine;
+* :mod:`coursekit.sim.twin`: one scenario, tick by tick (:func:`~coursekit.sim.twin.run`);
+* :mod:`coursekit.sim.twin_batch`: the same scenario for many gain sets at once, member by member
+  identical to :func:`~coursekit.sim.twin.run`.
+
 The numerics underneath (batched roots, the stacked zero-order hold) are in
 :mod:`coursekit.numerics`.
 """

@@ -38,6 +38,19 @@ CITATION = (
     "Undergraduate thesis, Fundação Universidade Federal do Tocantins, Palmas."
 )
 
+# ------------------------------------------------------------------ Chapter 3: the loop and the PID (formulas)
+#: Eq. (1) (Section 3.2.1): the open loop, controller C(s) in series with the plant G(s).
+EQ1_OPEN_LOOP = Published("Y(s)/R(s) = C(s) G(s)", "", "Eq. (1)", "transfer function of the open loop")
+#: Eq. (2) (Section 3.2.2): the closed loop, the output fed back to the input (Fig. 8).
+EQ2_CLOSED_LOOP = Published("Y(s)/R(s) = C(s) G(s) / (1 + C(s) G(s))", "", "Eq. (2)",
+                            "transfer function of the closed loop, unity feedback")
+#: Eq. (3) (Section 3.3): the PID's transfer function, as a sum and as one fraction.
+EQ3_PID_TRANSFER_FUNCTION = Published("G_c(s) = K_p + K_i/s + K_d s = (K_p s + K_i + K_d s^2)/s", "",
+                                      "Eq. (3)", "transfer function of the PID controller")
+#: Eq. (4) (Section 3.3): the PID's output in the time domain.
+EQ4_PID_TIME_DOMAIN = Published("u(t) = K_p e(t) + K_i ∫ e(t) dt + K_d d/dt e(t)", "", "Eq. (4)",
+                                "output of the PID controller in the time domain")
+
 # ------------------------------------------------------------------ Chapter 4: the model
 #: Eq. (18): a 1.8 degree stepper, PPR = 360 / 1.8 = 200.
 EQ18_STEP_ANGLE = Published(1.8, "deg", "Eq. (18)", "step angle of the stepper motor")
@@ -85,6 +98,9 @@ EQ68_NATURAL_FREQUENCY = Published(13.533, "rad/s", "Eq. (68)",
                                    "natural frequency omega_n = 4 / (T_a xi)")
 EQ69_DESIGN_POLE = Published(complex(-8.0, 10.915), "rad/s", "Eq. (69)",
                              "upper design pole P_d = -8 + j10.915")
+
+#: Eq. (70) (Section 5.3.2): the PD compensator's form, a gain and a zero at s = -z_c.
+EQ70_PD_FORM = Published("G_PD(s) = K_PD (s + z_c)", "", "Eq. (70)", "transfer function of the PD compensator")
 
 #: Eq. (72): theta_z = (148.14 + 81.858) - (126.24) = 103.758 degrees.
 EQ72_RHP_POLE_ANGLE = Published(148.14, "deg", "Eq. (72)", "angle from the pole at +9.5616 to P_d")
@@ -158,3 +174,84 @@ FIG43_RELEASE_ANGLE = Published(3.0, "deg", "Fig. 43", "tilt the robot is releas
 #: Section 7.2 on Fig. 45: started close to 5 degrees, set-point changed every 2 s.
 FIG45_START_ANGLE = Published(5.0, "deg", "Fig. 45", "tilt the robot is started from")
 FIG45_SETPOINT_PERIOD = Published(2.0, "s", "Fig. 45", "period of the programmed set-point changes")
+
+# ------------------------------------------------------------------ the hardware (Chapter 6) and the firmware twin
+#: Section 4.1.1 (after Kung): below about 600 RPM a stepper's torque is about constant.
+SECTION_4_1_1_CONSTANT_TORQUE_SPEED = Published(600, "RPM", "Section 4.1.1",
+                                                "wheel speed below which the stepper's torque is taken as constant")
+#: Table 2: pulses per revolution of each step mode (full, half, 1/4, 1/8, 1/16).
+TABLE2_PULSES_PER_REV = Published((200, 400, 800, 1600, 3200), "pulse/rev", "Table 2",
+                                  "pulses per revolution in full, half, 1/4, 1/8 and 1/16 step modes")
+#: Table 9: the 17HS4401 stepper (MotionKing datasheet, as the thesis lists it).
+TABLE9_HOLDING_TORQUE = Published(40, "N cm", "Table 9", "holding torque of the 17HS4401")
+#: Eq. (103): theta_p = 0.995 (theta_p + theta_p' dt) + 0.005 theta_acc.
+EQ103_FILTER_WEIGHTS = Published((0.995, 0.005), "", "Eq. (103)",
+                                 "weights of the gyro path and of the accelerometer in the complementary filter")
+#: Section 6.5.2: the program runs in a loop of about 5 ms.
+SECTION_6_5_2_LOOP_PERIOD = Published(5.0, "ms", "Section 6.5.2", "period of the control loop (about)")
+
+#: Apêndice XI: the speed PID's initial gains speedKp = 0.300, speedKi = 0.002, speedKd = 0.000.
+APPENDIX_XI_SPEED_GAINS = Published((0.3, 0.002, 0.0), "deg/speed unit", "Apêndice XI",
+                                    "initial speed PID gains (speedKp, speedKi, speedKd)",
+                                    printed=("0.300", "0.002", "0.000"))
+#: Apêndice XI: const float angleLimit = 30.00, the speed PID's output limit.
+APPENDIX_XI_ANGLE_LIMIT = Published(30.0, "deg", "Apêndice XI", "limit of the target angle (angleLimit)",
+                                    printed="30.00")
+#: Apêndice XI: #define MAX_ANG 40 and if (abs(currentAngle) > 40) stop balancing.
+APPENDIX_XI_STOP_ANGLE = Published(40, "deg", "Apêndice XI", "tilt beyond which balancing stops (MAX_ANG)")
+#: Apêndice XI: speedFiltered = 0.99 speedFiltered + 0.01 estimatedSpeed.
+APPENDIX_XI_SPEED_FILTER = Published((0.99, 0.01), "", "Apêndice XI",
+                                     "weights of the old value and of the new estimate in the speed filter")
+#: Apêndice XI: ramp velocidade(0.25, 0.5, 100.0) and ramp giro(0.25, 0.5, 50.0).
+APPENDIX_XI_SPEED_RAMP = Published((0.25, 0.5, 100.0), "speed unit", "Apêndice XI",
+                                   "throttle ramp velocidade: increment, decrement per loop period, limit")
+APPENDIX_XI_STEER_RAMP = Published((0.25, 0.5, 50.0), "speed unit", "Apêndice XI",
+                                   "steering ramp giro: increment, decrement per loop period, limit")
+#: Apêndice XI: TCCR1B = (1 << WGM12) | (1 << CS11); // Prescaler=8, => 2Mhz; OCR1A = 65535.
+APPENDIX_XI_TIMER = Published((8, 2e6, 65535), ("", "Hz", "count"), "Apêndice XI",
+                              "step timers: prescaler, counting rate, longest period (motor stopped)",
+                              printed=("8", "2e6", "65535"))
+#: Apêndice XI: gx / 131.0 in computeAngle (LSB per deg/s at +-250 deg/s).
+APPENDIX_XI_GYRO_SCALE = Published(131.0, "LSB/(deg/s)", "Apêndice XI", "gyro scale in computeAngle")
+#: Apêndice XI: imu.setXAccelOffset(-49) ... setZGyroOffset(-10), the calibration written at setup.
+APPENDIX_XI_IMU_OFFSETS = Published((-49, -4097, 1357, -81, 103, -10), "LSB", "Apêndice XI",
+                                    "offsets written to XA, YA, ZA, XG, YG, ZG_OFFS")
+#: Apêndice XV: GYRO_CONFIG = 0 (+-250 deg/s), ACCEL_CONFIG = 0 (+-2 g, 16384 LSB/g), CONFIG = 0b101 (DLPF 10 Hz).
+APPENDIX_XV_IMU_CONFIG = Published((250, 2, 16384, 10), ("deg/s", "g", "LSB/g", "Hz"), "Apêndice XV",
+                                   "gyro full scale, accelerometer full scale, accelerometer LSB per g, DLPF bandwidth")
+#: Apêndice XV: _acelDeadzone = 8, _giroDeadzone = 1 (calibration tolerance, LSB).
+APPENDIX_XV_DEADZONES = Published((8, 1), "LSB", "Apêndice XV",
+                                  "calibration tolerance of the accelerometer and of the gyro")
+#: Apêndice XI, serialData(): the steps of the Bluetooth gain commands (I/i, J/j, K/k, X/x, Y/y, Z/z, O/o).
+APPENDIX_XI_SERIAL_STEPS = Published((0.01, 0.0001, 0.01, 0.5, 0.05, 0.1, 0.1), "", "Apêndice XI",
+                                     "steps of speedKp, speedKi, speedKd, stabilityKp, stabilityKi, "
+                                     "stabilityKd and angleOffset per command")
+
+# ------------------------------------------------------------------ the listing as printed (for the code review)
+#: Apêndice XI prints each gain declaration with its name twice.
+APPENDIX_XI_GAIN_DECLARATION = Published("float stabilityKp stabilityKp = 12.0;", "", "Apêndice XI",
+                                         "declaration of a gain, as printed (one of six alike)")
+#: Apêndice XI: setup() and serialData() call readEEProm() and saveEEProm(); the functions defined are
+#: readEEPROM() and saveEEPROM().
+APPENDIX_XI_EEPROM_NAMES = Published(("readEEProm", "readEEPROM", "saveEEProm", "saveEEPROM"), "", "Apêndice XI",
+                                     "name called and name defined, for reading and for saving the EEPROM")
+#: Apêndice XI: the end of loop() as printed: the stop block follows the function's closing brace.
+APPENDIX_XI_LOOP_END = Published(
+    "void loop() { if (balancing){ setSpeedMotor2(motor2); } } "
+    "if ( abs(currentAngle) > 40 || !stabilityStatus){ balancing = false; } serialData(); } //loop",
+    "", "Apêndice XI", "the braces at the end of loop(), as printed (statements elided)")
+#: Apêndice XV: Mpu6050::init() uses Wire.beginTransmission; getMotion() and the offset setters call
+#: Wire.beginTransaction.
+APPENDIX_XV_WIRE_CALLS = Published(("beginTransmission", "beginTransaction"), "", "Apêndice XV",
+                                   "the Wire method init() calls, and the one getMotion() calls")
+#: Apêndice XI, serialData(): char command = ' '; ... command = "";
+APPENDIX_XI_CHAR_ASSIGNMENT = Published(("char", '""'), "", "Apêndice XI",
+                                        "type of command, and the literal assigned to it")
+#: Apêndice XI: setSpeedMotor1 tests `tspeed > 0`, setSpeedMotor2 tests `speedMotor2 > 0`.
+APPENDIX_XI_DIRECTION_TESTS = Published(("tspeed", "speedMotor2"), "", "Apêndice XI",
+                                        "what setSpeedMotor1 and setSpeedMotor2 test to choose the direction")
+#: Apêndice XI: bool speedStatus = true; Apêndice I: "basta mudar a variável speedStatus para true".
+APPENDIX_XI_SPEED_STATUS = Published("true", "", "Apêndice XI", "initial value of speedStatus (the cascade)")
+#: Apêndice XI: estimatedSpeed = -currentSpeed + angularVelocity (speed units plus degrees per second).
+APPENDIX_XI_SPEED_ESTIMATE = Published((-1.0, 1.0), "", "Apêndice XI",
+                                       "weights of currentSpeed and of angularVelocity in estimatedSpeed")

@@ -2,7 +2,7 @@
 
 The data come from :mod:`coursekit.studies.discrete_pid`,
 :mod:`coursekit.studies.sample_time`, :mod:`coursekit.studies.open_closed_loop`
-(how chapter 4 ends) and :mod:`coursekit.studies.propeller_tuning` (how chapter 8
+(how chapter 4 ends) and :mod:`coursekit.studies.propeller_tuning` (how chapter 10
 ends); this module only lays them out. Tables are
 :class:`coursekit.views.tables.Table` (plain text for nbval, HTML for the book),
 the derivation is :class:`coursekit.views.tables.Markdown`, figures are

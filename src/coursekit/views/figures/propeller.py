@@ -1,4 +1,4 @@
-"""Chapter 8's tables and figures (and chapter 7's): the propeller pendulum's tuning methods.
+"""Chapter 10's tables and figures (and chapter 9's): the propeller pendulum's tuning methods.
 
 The data come from :mod:`coursekit.studies.propeller_tuning` and
 :mod:`coursekit.design`; this module only lays them out. Tables are
