@@ -561,3 +561,32 @@ def test_firmware_options_defaults_are_the_listing() -> None:
     assert o.ta_as_printed and o.speed_status and o.motor1_direction == "tspeed"
     assert (o.engage_angle, o.stop_angle) == (5.0, 40.0)
     assert o.with_(speed_status=False).speed_status is False
+
+
+def test_timer_compare_counts_pulses_with_the_direction_and_the_stop_resets_them() -> None:
+    fw = Firmware()
+    fw.dir = [1, -1]
+    fw.timer_compare(0, 3)              # ISR: steps1++ per compare match while dir_M1 > 0
+    fw.timer_compare(1, 2)              # steps2-- while dir_M2 < 0
+    assert fw.steps == [3, -2]
+    fw.dir = [0, 0]
+    fw.timer_compare(0, 5)              # dir 0: no pulse, no count
+    assert fw.steps == [3, -2]
+    fw.setup(*UPRIGHT)
+    fw.loop(0, 16384, 0, DT)            # upright: engages, no stop
+    fw.current_angle = 0.0
+    fw.angle = 45.0                     # the next loop sees |angle| > 40: the stop block zeroes the counts
+    fw.steps = [7, 7]
+    fw.loop(11585, 11585, 0, DT)
+    assert fw.steps == [0, 0] and not fw.balancing
+
+
+def test_twin_counts_whole_pulses_that_match_the_timer_rate() -> None:
+    from coursekit.sim.twin import Hardware, Scenario, run
+    r = run(Scenario(1.0, 3.0), Hardware(microstep=16), FirmwareOptions(speed_status=False))
+    assert r.steps.dtype.kind == "i"
+    # while the direction does not flip, the count is the integral of the pulse rate, to within one pulse
+    # (the timer's fractional phase)
+    k = 20
+    assert np.all(np.sign(r.step_rate[:k, 1]) == np.sign(r.step_rate[0, 1]))
+    assert abs(r.steps[k - 1, 1] - np.sum(r.step_rate[:k, 1]) * DT) < 1.0

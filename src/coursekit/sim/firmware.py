@@ -260,6 +260,7 @@ class Firmware:
         self.speed_motor = [0.0, 0.0]
         self.ocr = [int(_TIMER_MAX), int(_TIMER_MAX)]
         self.dir = [0, 0]
+        self.steps = [0, 0]
         self.control_output = self.steering = self.throttle = 0.0
         self.gains = {"speed": list(o.speed_gains), "stability": list(o.stability_gains)}
         self.eeprom: tuple[tuple[float, ...], tuple[float, ...], float] | None = None
@@ -333,6 +334,7 @@ class Firmware:
             self.control_output = 0.0
             self.set_speed_motor(0, 0.0)
             self.set_speed_motor(1, 0.0)
+            self.steps = [0, 0]
             self.throttle = 0.0
             self.steering = 0.0
 
@@ -349,6 +351,12 @@ class Firmware:
         self.speed_motor[motor] = speed
         tests_command = motor == 0 and self.options.motor1_direction == "tspeed"
         self.ocr[motor], self.dir[motor] = timer_period(speed, tspeed if tests_command else speed)
+
+    def timer_compare(self, motor: int, pulses: int = 1) -> None:
+        """``ISR(TIMER1_COMPA_vect)`` / ``ISR(TIMER3_COMPA_vect)``, ``pulses`` times: unless the motor's
+        direction is 0, one 1 µs STEP pulse and ``steps += dir`` per compare match."""
+        if self.dir[motor] != 0:
+            self.steps[motor] += self.dir[motor] * int(pulses)
 
     def step_rates(self) -> tuple[float, float]:
         """The two motors' signed STEP pulse rates, pulses/s, as the timer interrupts produce them."""

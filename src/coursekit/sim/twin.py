@@ -7,10 +7,17 @@ One tick of :func:`run` is one pass of the firmware's ``loop()`` (5 ms):
    and leaves the two step timers' periods;
 3. each stepper turns its wheel, relative to the chassis, at the pulse rate
    its timer produces (``2 MHz / (OCR + 1)``) times ``2 pi / (200 m)`` rad per
-   pulse for ``m`` micro-steps per full step. The motors are kinematic (no
-   missed step, no slip): the wheel's rate moves linearly, over the tick, from
-   the last rate to the new one (a stepper's rotor follows its field; a jump
-   would need an infinite torque). The two wheels are averaged for the pitch
+   pulse for ``m`` micro-steps per full step. The timer's interrupt emits whole
+   pulses, counted as the firmware counts them (``steps1``, ``steps2``:
+   :meth:`~coursekit.sim.firmware.Firmware.timer_compare`), so the commanded wheel
+   angle moves in whole micro-steps. The motors are kinematic (no missed step, no
+   slip) and the rotor follows its field: the body sees the wheel's rate move
+   linearly, over the tick, from the last rate to the new one (a jump would need
+   an infinite torque), so its wheel angle stays within a fraction of a step of
+   the pulses' (:attr:`TwinRun.steps`) except where the command chatters about
+   zero at the timer's slowest rate (30.5 pulses/s): there the real wheel moves
+   by single steps in whichever direction is current when the timer fires, and
+   the body moves it by the average (:meth:`TwinRun.step_lag` measures the gap). The two wheels are averaged for the pitch
    motion (the model is planar); ``wiring_sign`` says which way a positive
    firmware speed turns the wheels in the model's convention;
 4. the body (:class:`~coursekit.sim.body.Body`) is integrated over the tick with
@@ -188,6 +195,7 @@ class TwinRun:
     tilt_acc: np.ndarray          # rad/s^2 at the end of the tick
     imu_raw: np.ndarray           # (n, 3) int: ay, az, gx
     fell: bool
+    steps: np.ndarray = field(default_factory=lambda: np.zeros((0, 2), dtype=int))  # pulses counted, end of tick
     loads: dict[str, np.ndarray] = field(default_factory=dict)
 
     def __post_init__(self) -> None:
@@ -243,6 +251,23 @@ class TwinRun:
         return not self.limits_exceeded()
 
     @property
+    def step_angle(self) -> np.ndarray:
+        """The wheels' angle relative to the chassis that the counted pulses command, rad (mean of the two)."""
+        return self.steps.mean(axis=1) * self.hardware.rad_per_pulse * self.hardware.wiring_sign
+
+    @property
+    def wheel_angle(self) -> np.ndarray:
+        """The body's wheel angle relative to the chassis at the end of each tick, rad."""
+        p = corrected_params()
+        end_tilt = np.radians(np.append(self.tilt[1:], self.tilt[-1]))
+        return self.position / p.R - end_tilt
+
+    def step_lag(self) -> float:
+        """The largest gap between the body's wheel angle and the counted pulses' angle, in micro-steps."""
+        gap = np.abs(self.wheel_angle[:-1] - self.step_angle[:-1])
+        return float(np.max(gap) / self.hardware.rad_per_pulse) if gap.size else 0.0
+
+    @property
     def upright(self) -> bool:
         """Did not fall, and ended balancing within 1 degree of its target, with the tilt's last second calm."""
         if self.fell or not self.balancing[-1]:
@@ -294,7 +319,9 @@ def run(scenario: Scenario, hardware: Hardware = Hardware(), options: FirmwareOp
         fw.angulo.set_dec(scenario.angle_ramp[1])
         fw.angulo.set_limit(scenario.angle_ramp[2])
     rec: dict[str, list[Any]] = {k: [] for k in (
-        "t", "tilt", "rate", "est", "target", "cmd", "ms", "sr", "wr", "x", "bal", "acc", "F", "thpp", "raw")}
+        "t", "tilt", "rate", "est", "target", "cmd", "ms", "sr", "wr", "x", "bal", "acc", "F", "thpp", "raw",
+        "steps")}
+    phase = [0.0, 0.0]
     commands = list(scenario.commands)
     rpp = hardware.rad_per_pulse * hardware.wiring_sign
     wheel_rate, phi, thpp = 0.0, 0.0, 0.0
@@ -308,6 +335,11 @@ def run(scenario: Scenario, hardware: Hardware = Hardware(), options: FirmwareOp
         reading = imu.read()
         fw.loop(reading.ay, reading.az, reading.gx, T)
         f1, f2 = fw.step_rates()
+        for i, f in enumerate((f1, f2)):
+            phase[i] += abs(f) * T
+            whole = int(phase[i])
+            phase[i] -= whole
+            fw.timer_compare(i, whole)
         new_rate = 0.5 * (f1 + f2) * rpp
         u = (new_rate - wheel_rate) / T
         force = push.mean_force(t, t + T) if push is not None else 0.0
@@ -332,6 +364,7 @@ def run(scenario: Scenario, hardware: Hardware = Hardware(), options: FirmwareOp
         rec["acc"].append(u)
         rec["F"].append(force)
         rec["thpp"].append(thpp)
+        rec["steps"].append((fw.steps[0], fw.steps[1]))
         if fell or abs(theta) * deg > FALLEN or not math.isfinite(theta):
             fell = True
             if not continue_after_fall or not math.isfinite(theta):
@@ -340,7 +373,7 @@ def run(scenario: Scenario, hardware: Hardware = Hardware(), options: FirmwareOp
     a = {k: np.asarray(v) for k, v in rec.items()}
     return TwinRun(scenario, hardware, options, a["t"], a["tilt"], a["rate"], a["est"], a["target"], a["cmd"],
                    a["ms"].reshape(-1, 2), a["sr"].reshape(-1, 2), a["wr"], a["x"], a["bal"].astype(bool),
-                   a["acc"], a["F"], a["thpp"], a["raw"].reshape(-1, 3), fell)
+                   a["acc"], a["F"], a["thpp"], a["raw"].reshape(-1, 3), fell, a["steps"].reshape(-1, 2))
 
 
 def microstep_modes(modes: Sequence[int] | None = None) -> tuple[int, ...]:
