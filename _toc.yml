@@ -20,6 +20,7 @@ parts:
       - file: notebooks/05_root_locus_design
       - file: notebooks/06_discrete_pid
       - file: notebooks/07_firmware_twin
+      - file: notebooks/08_balancing
   - caption: The propeller pendulum
     chapters:
       - file: notebooks/09_propeller_model

@@ -10,8 +10,11 @@ from __future__ import annotations
 
 from coursekit.claims import Claim
 from coursekit.claimsets import (
+    balancing,
+    closing_loops,
     discrete_loop,
     discrete_pid,
+    firmware_build,
     parameters,
     pid_theory,
     propeller_model,
@@ -25,7 +28,7 @@ from coursekit.claimsets import (
 
 #: The chapters' claim modules, in book order.
 MODULES = (parameters, twip_model, pid_theory, rootlocus_design, rootlocus_results, discrete_pid,
-           discrete_loop, twin, propeller_model, propeller_tuning, propeller_results)
+           discrete_loop, closing_loops, twin, balancing, firmware_build, propeller_model, propeller_tuning, propeller_results)
 
 
 def all_claims() -> list[Claim]:

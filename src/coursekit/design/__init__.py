@@ -13,6 +13,11 @@
 :mod:`coursekit.design.frequency`         stability margins, PID by frequency response
 :mod:`coursekit.design.leadlag`           the lead-lag compensator, lead-lag by pole placement
 :mod:`coursekit.design.state_feedback`    controllability, Ackermann, reference gain, integral action
+:mod:`coursekit.design.lqr`               pole placement, continuous and discrete LQR, Kalman filter and
+                                          observer (current form), integral augmentation; the robot's example
+:mod:`coursekit.design.redesign`          the Section 5.3 method on the corrected robot with a derivative
+                                          filter, its sampled-loop check, the steady-state error proof
+:mod:`coursekit.design.pid_forms`         the PID's forms of cintra2021 Eqs. (1)-(4) and (70), derived
 :mod:`coursekit.design.explorer`          the root-locus explorer's pure update (one slider move) on a plant model
 :mod:`coursekit.design.explorer_locus`    its loop polynomials, adaptive gain grid and requirement region
 """

@@ -16,6 +16,7 @@ The digital twin of the robot (chapter 7):
 * :mod:`coursekit.sim.imu`: the MPU-6050 as the firmware configures it (filter, quantization, noise);
 * :mod:`coursekit.sim.firmware`: the Arduino program of cintra2021 Apêndices XI-XVII, routine by routine;
 * :mod:`coursekit.sim.twin`: one scenario, tick by tick (:func:`~coursekit.sim.twin.run`);
+* :mod:`coursekit.sim.laws`: the course's controllers as balance laws inside the firmware's loop;
 * :mod:`coursekit.sim.twin_batch`: the same scenario for many gain sets at once, member by member
   identical to :func:`~coursekit.sim.twin.run`.
 

@@ -33,6 +33,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field, replace
+from typing import Any
 
 import numpy as np
 
@@ -240,9 +241,18 @@ class FirmwareOptions:
 
 @dataclass
 class Firmware:
-    """The main program's state and routines (Apêndice XI). Drive it with :meth:`setup` and :meth:`loop`."""
+    """The main program's state and routines (Apêndice XI). Drive it with :meth:`setup` and :meth:`loop`.
+
+    ``law``: ``None`` runs the listing's cascade. A *balance law* (an object with
+    ``reset()`` and ``update(firmware, dt) -> controlOutput``, see
+    :mod:`coursekit.sim.laws`) replaces the cascade inside ``loop()`` while
+    everything around it stays as printed: the angle estimate, the engage and stop
+    angles, the speed clamp, the acceleration limit and the step timers. That is
+    how the course's designs run "in the thesis's program".
+    """
 
     options: FirmwareOptions = field(default_factory=FirmwareOptions)
+    law: Any = None
 
     def __post_init__(self) -> None:
         o = self.options
@@ -262,6 +272,7 @@ class Firmware:
         self.dir = [0, 0]
         self.steps = [0, 0]
         self.control_output = self.steering = self.throttle = 0.0
+        self.gyro_rate = 0.0
         self.gains = {"speed": list(o.speed_gains), "stability": list(o.stability_gains)}
         self.eeprom: tuple[tuple[float, ...], tuple[float, ...], float] | None = None
 
@@ -291,6 +302,7 @@ class Firmware:
     def compute_angle(self, ay: int, az: int, gx: int, dt: float) -> float:
         """``computeAngle(dt)``: the complementary filter with weights ``1 - dt`` and ``dt`` (Eq. (103))."""
         roll = math.atan2(ay, az) * _RAD_TO_DEG
+        self.gyro_rate = gx / _GYRO_SCALE          # deg/s (kept for the course's balance laws)
         complement_gyro = 1.0 - dt
         complement_acc = dt
         self.angle = complement_gyro * (self.angle + gx / _GYRO_SCALE * dt) + complement_acc * roll
@@ -309,7 +321,11 @@ class Firmware:
             self.balancing = True
             self.speed_pid.reset_pid()
             self.stability_pid.reset_pid()
-        if self.balancing:
+            if self.law is not None:
+                self.law.reset()
+        if self.balancing and self.law is not None:
+            self.control_output = self.law.update(self, dt)
+        elif self.balancing:
             if self.speed_status:
                 self.throttle = self.velocidade.setpoint()
                 self.target_angle = self.speed_pid.update_pid(self.throttle, self.speed_filtered, dt)
@@ -321,6 +337,7 @@ class Firmware:
             else:
                 self.control_output = 0.0
                 self.stability_pid.reset_pid()
+        if self.balancing:
             self.steering = self.giro.setpoint()
             motor1 = min(max(self.control_output + self.steering, -_SPEED_LIMIT), _SPEED_LIMIT)
             motor2 = min(max(self.control_output - self.steering, -_SPEED_LIMIT), _SPEED_LIMIT)

@@ -287,13 +287,14 @@ def _static_reading(imu: ImuModel, theta: float, g: float) -> None:
 
 
 def run(scenario: Scenario, hardware: Hardware = Hardware(), options: FirmwareOptions = FirmwareOptions(),
-        body: Body | None = None, continue_after_fall: bool = False) -> TwinRun:
+        body: Body | None = None, continue_after_fall: bool = False, law: Any = None) -> TwinRun:
     """Run ``scenario`` on the twin. See the module docstring for one tick.
 
     The run ends when the chassis lies on the floor (:data:`FALLEN`), unless
     ``continue_after_fall``: then the chassis stays there (tilt held, rate 0) and
     the firmware keeps running to the end of the scenario, so that what it does
-    after a fall (its stop at 40°) can be seen.
+    after a fall (its stop at 40°) can be seen. ``law``: a balance law
+    (:mod:`coursekit.sim.laws`) that replaces the listing's cascade.
     """
     if not isinstance(scenario, Scenario):
         raise ValueError(f"scenario must be a Scenario, got {type(scenario).__name__}")
@@ -311,7 +312,7 @@ def run(scenario: Scenario, hardware: Hardware = Hardware(), options: FirmwareOp
                    hardware.noise, hardware.bias, hardware.seed)
     theta, omega = math.radians(scenario.initial_tilt), math.radians(scenario.initial_rate)
     _static_reading(imu, theta, p.g)
-    fw = Firmware(options)
+    fw = Firmware(options, law)
     r0 = imu.read()
     fw.setup(r0.ay, r0.az)
     if scenario.angle_ramp is not None:

@@ -255,3 +255,17 @@ APPENDIX_XI_SPEED_STATUS = Published("true", "", "Apêndice XI", "initial value 
 #: Apêndice XI: estimatedSpeed = -currentSpeed + angularVelocity (speed units plus degrees per second).
 APPENDIX_XI_SPEED_ESTIMATE = Published((-1.0, 1.0), "", "Apêndice XI",
                                        "weights of currentSpeed and of angularVelocity in estimatedSpeed")
+
+# ------------------------------------------------------------------ the board (Table 5) and the listing's wiring
+#: Table 5 (the Leonardo Pro Micro, ATmega32U4): flash 32 kB (2 kB used by the bootloader), SRAM 2 kB,
+#: EEPROM 1 kB.
+TABLE5_MEMORY = Published((32, 2, 2, 1), "kB", "Table 5",
+                          "flash, flash used by the bootloader, SRAM and EEPROM of the Pro Micro")
+#: Table 5: Velocidade de Clock 16 MHz.
+TABLE5_CLOCK = Published(16, "MHz", "Table 5", "clock frequency of the Pro Micro's ATmega32U4")
+#: Apêndice XI, PINOUT: DIR, STEP and ENA of motor 1 on PD4, PC6, PD7; of motor 2 on PE6, PB4, PB5;
+#: the LED on PB6 (the listing's #define DM1 PORTD, 4 ... #define LED PORTB, 6).
+APPENDIX_XI_PINOUT = Published(("PD4", "PC6", "PD7", "PE6", "PB4", "PB5", "PB6"), "", "Apêndice XI",
+                               "port bits of DIR, STEP, ENABLE of motor 1, of motor 2, and of the LED")
+#: Apêndice XI: Wire.setClock(400000); // 400000 = 400kHz I2C clock.
+APPENDIX_XI_I2C_CLOCK = Published(400000, "Hz", "Apêndice XI", "I2C clock the MPU-6050 is read at")

@@ -1,0 +1,112 @@
+"""Chapter 8's figures and tables: the designs that balance the robot."""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Mapping, Sequence
+from typing import Any
+
+import control
+import matplotlib.pyplot as plt
+import numpy as np
+from matplotlib.figure import Figure
+
+from coursekit.design.redesign import Redesign, SampledCheck
+from coursekit.studies.balancing import Comparison, Margins
+from coursekit.views.tables import Table
+
+__all__ = ["comparison_table", "frequency_figure", "margins_table", "redesign_figure"]
+
+
+def redesign_figure(design: Redesign, check: SampledCheck, plant: control.TransferFunction,
+                    overshoot_pct: float, settling_time: float) -> Figure:
+    """Left: the s-plane (plant poles, the controller's zeros, closed-loop poles, the design pole).
+    Right: the loop sampled at 5 ms, tilt for a unit step of the tilt reference, with and without the
+    prefilter, and the requirement's band."""
+    fig, (ax1, ax2) = plt.subplots(1, 2, figsize=(10.5, 4.0))
+    p = control.poles(plant)
+    ax1.plot(p.real, p.imag, "x", ms=9, mew=2, color="C3", label="plant poles")
+    z1, z2 = design.zeros
+    ax1.plot([-z1, -z2], [0, 0], "o", mfc="none", ms=9, mew=2, color="C0", label="controller zeros")
+    ax1.plot([-1 / design.pid.tau], [0], "x", ms=9, mew=2, color="C1", label="derivative filter pole")
+    cl = design.poles
+    ax1.plot(cl.real, cl.imag, "s", ms=6, color="C2", label="closed-loop poles")
+    pd_ = design.design_pole
+    ax1.plot([pd_.real, pd_.real], [pd_.imag, -pd_.imag], "*", ms=14, color="k", label="design pole P_d")
+    ax1.axhline(0, color="0.7", lw=0.8)
+    ax1.axvline(0, color="0.7", lw=0.8)
+    ax1.set_xlim(-1.25 * max(z1, z2, 2 * abs(pd_.real)), 1.5 * float(np.max(p.real)) + 1)
+    ax1.set_ylim(-1.6 * pd_.imag, 1.6 * pd_.imag)
+    ax1.set_xlabel("Re s (rad/s)")
+    ax1.set_ylabel("Im s (rad/s)")
+    ax1.set_title("the redesign in the s-plane (filter pole off to the left)")
+    ax1.legend(fontsize=8, loc="lower left")
+    ax2.plot(check.t, check.response, label="with the reference prefilter")
+    ax2.plot(check.t, check.raw_response, "--", label="without (the zeros in the reference path)")
+    yf = check.final_value
+    ax2.axhline(yf * (1 + overshoot_pct / 100), color="C3", ls=":", lw=1, label=f"{overshoot_pct:g} % overshoot")
+    ax2.axvline(settling_time, color="0.5", ls=":", lw=1, label=f"{settling_time:g} s")
+    ax2.set_xlim(0, 1.5)
+    ax2.set_xlabel("time (s)")
+    ax2.set_ylabel("tilt per unit tilt reference")
+    ax2.set_title("sampled at 5 ms (zero-order hold)")
+    ax2.legend(fontsize=8)
+    fig.tight_layout()
+    return fig
+
+
+def frequency_figure(loops: Mapping[str, Any]) -> Figure:
+    """Bode magnitude and phase, and the Nyquist curve, of each loop broken at the plant input."""
+    fig, axes = plt.subplots(1, 3, figsize=(12.5, 3.8))
+    for i, (name, L) in enumerate(loops.items()):
+        dt = L.dt if L.dt not in (None, 0) else None
+        wmax = math.pi / dt * 0.999 if dt else 1e3
+        w = np.geomspace(1e-1, wmax, 1500)
+        resp = np.asarray(L(np.exp(1j * w * dt)) if dt else L(1j * w)).reshape(-1)
+        c = f"C{i}"
+        axes[0].semilogx(w, 20 * np.log10(np.abs(resp)), color=c, label=name)
+        axes[1].semilogx(w, np.degrees(np.unwrap(np.angle(resp))), color=c)
+        axes[2].plot(resp.real, resp.imag, color=c)
+        axes[2].plot(resp.real, -resp.imag, color=c, ls=":", lw=0.8)
+    axes[0].axhline(0, color="0.5", lw=0.8)
+    axes[0].set_xlabel("frequency (rad/s)")
+    axes[0].set_ylabel("|L| (dB)")
+    axes[0].legend(fontsize=8)
+    axes[1].set_xlabel("frequency (rad/s)")
+    axes[1].set_ylabel("phase of L (deg)")
+    axes[2].plot([-1], [0], "r+", ms=12, mew=2)
+    axes[2].set_xlim(-4, 2)
+    axes[2].set_ylim(-3, 3)
+    axes[2].set_xlabel("Re L")
+    axes[2].set_ylabel("Im L")
+    axes[2].set_title("Nyquist (zoomed on -1)")
+    fig.tight_layout()
+    return fig
+
+
+def margins_table(rows: Mapping[str, tuple[Margins, Margins]]) -> Table:
+    """Continuous and sampled margins of each design."""
+    def fmt(m: Margins) -> list[str]:
+        gm = "none" if not math.isfinite(m.gain_margin) else f"{m.gain_margin:.2f}"
+        pm = "none" if not math.isfinite(m.phase_margin) else f"{m.phase_margin:.0f}"
+        return [gm, pm, f"{m.peak_sensitivity:.2f}"]
+    return Table(["design", "gain margin (cont.)", "phase margin, deg (cont.)", "peak |S| (cont.)",
+                  "gain margin (5 ms)", "phase margin, deg (5 ms)", "peak |S| (5 ms)"],
+                 [[name, *fmt(c), *fmt(d)] for name, (c, d) in rows.items()])
+
+
+def comparison_table(rows: Sequence[Comparison]) -> Table:
+    """The chapter's comparison of every design on the twin."""
+    def mode(m: int) -> str:
+        return f"1/{m}"
+    out = []
+    for r in rows:
+        out.append([r.design, mode(r.microstep), "yes" if r.balanced_5deg else "no",
+                    f"{r.recoverable_tilt:.1f}" if r.recoverable_tilt else "-",
+                    f"{r.largest_push:.2f}" if r.largest_push else "-",
+                    f"{1000 * r.drift:.0f}" if math.isfinite(r.drift) else "fell",
+                    f"{r.peak_speed:.0f}", f"{100 * r.accel_limited:.1f}" if math.isfinite(r.accel_limited) else "-",
+                    f"{r.command_noise:.2f}" if math.isfinite(r.command_noise) else "fell"])
+    return Table(["design", "step mode", "balances from 5 deg", "recoverable tilt (deg)", "largest push (N s)",
+                  "drift after 0.2 N s (mm)", "peak speed (of 300 units)", "periods cut by MAX_ACCEL (%)",
+                  "command noise (units, std)"], out)
