@@ -20,6 +20,7 @@ in one temporary folder per session.
 from __future__ import annotations
 
 import math
+import os
 import re
 import tomllib
 from fnmatch import fnmatch
@@ -42,8 +43,11 @@ ROOT = Path(__file__).resolve().parents[1]
 AVR_MISSING = fb.toolchain_missing()
 HOST_MISSING = fb.host_compiler_missing()
 SEED = fb.find_seed()
-needs_avr = pytest.mark.skipif(AVR_MISSING is not None, reason=f"board build: {AVR_MISSING}")
-needs_host = pytest.mark.skipif(HOST_MISSING is not None, reason=f"host build: {HOST_MISSING}")
+# Without the toolchains these tests skip with the reason, except in CI (the environment variable CI set),
+# where .ci/run installs them: there a missing toolchain is a failure, not a skip.
+_IN_CI = bool(os.environ.get("CI"))
+needs_avr = pytest.mark.skipif(AVR_MISSING is not None and not _IN_CI, reason=f"board build: {AVR_MISSING}")
+needs_host = pytest.mark.skipif(HOST_MISSING is not None and not _IN_CI, reason=f"host build: {HOST_MISSING}")
 needs_seed = pytest.mark.skipif(SEED is None, reason=f"the thesis's text {fb.SEED_NAME} is neither in "
                                                      "../shared/seeds beside the repository nor in $COURSEKIT_SEEDS")
 
