@@ -11,6 +11,12 @@ the tests call) and moves the figure's existing artists (``set_data`` /
 interactive matplotlib backend (ipympl is not installed): the figure is drawn by
 Agg, so it works the same under ``%matplotlib inline``.
 
+A "sampled at" menu runs the same PID as the discrete controller of cintra2021
+Section 5.4 in the zero-order-hold loop (5, 10 or 20 ms; :func:`sampled_view`): its
+response is drawn beside the continuous one and the message line says whether the
+sampled loop is stable. With the robot's corrected plant at 5 ms that is the firmware's
+loop.
+
 When the model's plant offers more than one model to the explorer
 (:meth:`coursekit.plants.Plant.explorer_models`), the explorer has a toggle between
 them, labelled with their version names: for the robot, cintra2021's published plant
@@ -51,7 +57,10 @@ __all__ = [
     "LIVE_ENV",
     "live_explorer",
     "live_kernel",
+    "SAMPLE_TIMES",
+    "SampledView",
     "root_locus_explorer",
+    "sampled_view",
 ]
 
 LIVE_ENV = "COURSEKIT_LIVE_WIDGETS"
@@ -117,6 +126,7 @@ class ExplorerFigure:
 
     figure: Figure
     artists: dict[str, Any] = field(default_factory=dict)
+    sampled: "SampledView | None" = None
     _background: Any = None          # the figure without its moving artists (for blitting)
     _step_limits: tuple[float, float] | None = None
 
@@ -145,6 +155,8 @@ class ExplorerFigure:
         ax_l.legend(loc="upper left", fontsize=7, framealpha=0.85)
         a["reference"] = ax_s.axhline(1.0, color="0.5", ls=":", lw=1.0, label="reference")
         a["step"] = ax_s.plot([], [], color="tab:blue", lw=1.6, label="output y(t)")[0]
+        a["sampled"] = ax_s.plot([], [], color="tab:orange", lw=1.2, drawstyle="steps-post",
+                                 label="sampled loop (ZOH), if chosen")[0]
         ax_s.set_xlabel("time t (s)")
         ax_s.set_ylabel("y / reference")
         ax_s.set_title("closed-loop response to a unit reference step", fontsize=10)
@@ -195,6 +207,8 @@ class ExplorerFigure:
         a["design"].set_offsets(_xy([state.design_pole, state.design_pole.conjugate()]))
         a["cl_poles"].set_offsets(_xy(state.closed_loop_poles))
         a["step"].set_data(state.t, state.y)
+        sv = getattr(self, "sampled", None)
+        a["sampled"].set_data(sv.t, sv.y) if sv is not None else a["sampled"].set_data([], [])
         ax_s = a["ax_step"]
         ax_s.set_xlim(0.0, float(state.t[-1]))
         y = state.y[np.isfinite(state.y)]
@@ -247,7 +261,36 @@ class ExplorerFigure:
         return buf.getvalue()
 
 
-_DYNAMIC = ("region", "branches", "ol_poles", "ol_zeros", "design", "cl_poles", "step")
+_DYNAMIC = ("region", "branches", "ol_poles", "ol_zeros", "design", "cl_poles", "step", "sampled")
+
+#: The sample times the live explorer offers (s); ``None`` is the continuous loop only.
+SAMPLE_TIMES: tuple[tuple[str, float | None], ...] = (
+    ("continuous only", None), ("5 ms", 0.005), ("10 ms", 0.010), ("20 ms", 0.020))
+
+
+@dataclass(frozen=True)
+class SampledView:
+    """The explorer's PID in the zero-order-hold loop at ``sample_time`` (the firmware's loop at 5 ms)."""
+
+    sample_time: float
+    t: np.ndarray
+    y: np.ndarray
+    radius: float
+
+    @property
+    def stable(self) -> bool:
+        return self.radius < 1.0
+
+
+def sampled_view(model: LinearModel, state: ExplorerState, sample_time: float) -> SampledView:
+    """The discrete PID of cintra2021 Section 5.4 with ``state``'s gains on ``model`` sampled at ``sample_time``."""
+    from coursekit.sim.loops import sampled_data_loop
+    from coursekit.sim.poles import loop_poles
+
+    res = sampled_data_loop(model.tf, state.pid_gains, sample_time, float(state.t[-1]))
+    radius = float(np.ravel(loop_poles(model.tf, state.pid_gains, sample_time).radius)[0])
+    y = np.asarray(res.y, dtype=float)
+    return SampledView(float(sample_time), np.asarray(res.t, dtype=float), np.clip(y, -1e6, 1e6), radius)
 
 
 def _as_list(x: Any) -> list[Any]:
@@ -315,6 +358,8 @@ def root_locus_explorer(model: LinearModel, *, continuous: bool = False,
     }
     labels = {k: getattr(d0, k).label for k in sliders}
     message = widgets.HTML(layout=widgets.Layout(width="100%"))
+    sample = widgets.Dropdown(options=list(SAMPLE_TIMES), value=None, description="sampled at:",
+                              tooltip="run the same PID in the zero-order-hold loop at this sample time")
     image = widgets.Image(format="png", layout=widgets.Layout(width="100%", max_width="960px"))
 
     def kwargs() -> dict[str, float]:
@@ -332,11 +377,19 @@ def root_locus_explorer(model: LinearModel, *, continuous: bool = False,
     def refresh(*_args: Any, relimit: bool = False) -> None:
         try:
             st = update(current["model"], **kwargs())
+            T = sample.value
+            fig.sampled = sampled_view(current["model"], st, T) if T is not None else None
             if relimit:
                 fig.set_limits(st)
             fig.show(st, title())
             image.value = fig.png()
-            message.value = describe(st)
+            text = describe(st)
+            if fig.sampled is not None:
+                sv = fig.sampled
+                text += (f"<br><b>sampled at {1e3 * sv.sample_time:g} ms</b> (zero-order hold, the discrete PID "
+                         f"of Section 5.4): largest |z| = {sv.radius:.4f}, "
+                         + ("stable" if sv.stable else "<b>UNSTABLE</b>"))
+            message.value = text
         except Exception as exc:  # never let an exception escape a widget callback
             message.value = (f"<span style='color:#b00'><b>could not update:</b> "
                              f"{type(exc).__name__}: {exc}</span>")
@@ -349,6 +402,7 @@ def root_locus_explorer(model: LinearModel, *, continuous: bool = False,
 
     for s in sliders.values():
         s.observe(on_slider, names="value")
+    sample.observe(on_slider, names="value")
 
     def reset(*_args: Any) -> None:
         try:
@@ -394,9 +448,10 @@ def root_locus_explorer(model: LinearModel, *, continuous: bool = False,
     box = widgets.VBox([
         widgets.HTML(f"<b>Root-locus PID design</b>: move the zeros and the gain of "
                      f"C(s) = K (s + z_PD)(s + z_PI)/s ({d0.source})."),
-        widgets.HBox(controls), *rows, image, message])
+        widgets.HBox(controls), *rows, widgets.HBox([sample]), image, message])
     box._coursekit_refresh = refresh  # for tests: one slider event without a frontend
     box._coursekit_sliders = sliders
+    box._coursekit_sample = sample
     box._coursekit_message = message
     box._coursekit_figure = fig
     box._coursekit_model = lambda: current["model"]
