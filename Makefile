@@ -40,7 +40,8 @@ $(ASSETS): package.json package-lock.json
 
 ## book: build the book from executed notebooks, warnings as errors. Notebooks whose
 ## executed copy (_build/executed/, e.g. from nbval in `make test`) is missing or stale
-## are executed first, in parallel on every core.
+## are executed first, in parallel on every core. The coursekit wheel is built into the
+## site, _build/html/_static/wheels/ (the students page links it).
 book: $(STAMP) $(ASSETS)
 	$(PY) -m coursekit.booktools build
 	@echo

@@ -5,7 +5,8 @@ root: book/intro
 parts:
   - caption: Getting started
     chapters:
-      - file: book/how-to-use
+      - file: book/students
+      - file: book/instructors
       - file: book/notation
   - caption: The two plants
     chapters:

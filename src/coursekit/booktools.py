@@ -26,13 +26,17 @@ the repository's only in its execution settings (the staged ``.ipynb`` files are
 excluded from execution); ``node_modules/`` (the plotly.js bundle) is linked in. Then,
 in this process, ``jupyter-book build <stage> -n -W --keep-going --all --path-output
 <output>``: the HTML lands in ``<output>/_build/html``, and every warning, a cell's
-stderr output included, is an error.
+stderr output included, is an error. Last, :func:`ship_wheel` builds the ``coursekit``
+wheel into ``_build/html/_static/wheels/`` (the students page links it).
 
 ``python -m coursekit.booktools build [--root DIR] [--output DIR] [--jobs N]``
 ``python -m coursekit.booktools execute [--root DIR] [--jobs N] [--force] [PATH ...]``
 ``python -m coursekit.booktools status [--root DIR]``
 
 Exit status: 0 on success; 1 when a document fails to execute or the build fails.
+
+This module is over 500 lines because it is the one build driver (executed copies, parallel
+execution, staging, the Sphinx run and the shipped wheel), whose parts share its records.
 """
 
 from __future__ import annotations
@@ -44,6 +48,7 @@ import hashlib
 import json
 import os
 import shutil
+import subprocess
 import sys
 import tempfile
 import threading
@@ -56,7 +61,7 @@ from typing import Any
 
 __all__ = ["ExecutionResult", "build", "environment_key", "executable_documents",
            "execute_documents", "executed_path", "is_fresh", "read_record", "remove_executed",
-           "stage", "write_executed"]
+           "ship_wheel", "stage", "write_executed"]
 
 EXECUTED_DIR = Path("_build") / "executed"
 STAGE_DIR = Path("_build") / "stage"
@@ -65,6 +70,7 @@ DOCUMENT_SUFFIXES = (".md", ".ipynb", ".rst")
 #: Paths Sphinx must never see in the staged book, whatever _config.yml says.
 ALWAYS_EXCLUDED = ("_build", "_build/**")
 DEFAULT_TIMEOUT = 300
+WHEELS_DIR = Path("_static") / "wheels"   # inside the built HTML
 
 
 # ---------------------------------------------------------------------- configuration
@@ -447,10 +453,37 @@ def build(root: Path, output: Path | None = None, *, jobs: int | None = None) ->
     executed = time.perf_counter()
     staged = stage(root, output / STAGE_DIR, output / STAGE_CACHE_DIR)
     code = run_jupyter_book(staged, output)
+    if code == 0:
+        try:
+            print(f"coursekit.booktools: shipped {ship_wheel(root, output / '_build' / 'html')}", flush=True)
+        except (OSError, ValueError, subprocess.CalledProcessError) as exc:
+            print(f"coursekit.booktools: the coursekit wheel was not built: {exc}", file=sys.stderr, flush=True)
+            code = 1
     end = time.perf_counter()
     print(f"coursekit.booktools: executed {len(results)} document(s) in {executed - start:.1f} s, "
           f"staged and built in {end - executed:.1f} s (exit status {code})", flush=True)
     return code
+
+
+def ship_wheel(root: Path, html_dir: Path) -> Path:
+    """Build the ``coursekit`` wheel of ``root`` (``pip wheel --no-deps``, from a copy of
+    its ``pyproject.toml``, ``README.md`` and ``src/``, so no build folder lands in the
+    repository) into ``html_dir/_static/wheels/``, replacing any older one; its path."""
+    root, target = Path(root).resolve(), Path(html_dir) / WHEELS_DIR
+    with tempfile.TemporaryDirectory(prefix="coursekit-wheel-") as tmp:
+        project = Path(tmp) / "project"
+        project.mkdir()
+        for name in ("pyproject.toml", "README.md", *(p.name for p in root.glob("LICEN[CS]E*"))):
+            shutil.copy2(root / name, project / name)
+        shutil.copytree(root / "src", project / "src",
+                        ignore=shutil.ignore_patterns("__pycache__", "*.pyc", "*.egg-info"))
+        subprocess.run([sys.executable, "-m", "pip", "wheel", "--quiet", "--no-deps",
+                        "-w", str(Path(tmp) / "dist"), str(project)], check=True)
+        (wheel,) = (Path(tmp) / "dist").glob("coursekit-*-py3-none-any.whl")
+        target.mkdir(parents=True, exist_ok=True)
+        for old in target.glob("coursekit-*.whl"):
+            old.unlink()
+        return Path(shutil.copy2(wheel, target / wheel.name))
 
 
 # ---------------------------------------------------------------------- command line

@@ -26,10 +26,16 @@ _COMPUTED_VERDICTS = (*VERDICTS, "error")
 
 
 class AuditTable:
-    """Evaluated claims, shown as text (plain repr) and HTML (in the book)."""
+    """Evaluated claims, shown as text (plain repr) and HTML (in the book).
 
-    def __init__(self, results: Sequence[ClaimResult]) -> None:
+    The HTML is a collapsed ``<details class="audit-dropdown">`` whose summary line
+    counts the verdicts (:meth:`dropdown_title`), around the table itself; with
+    ``dropdown=False`` (the errata page, where the table is the content) only the table.
+    """
+
+    def __init__(self, results: Sequence[ClaimResult], *, dropdown: bool = True) -> None:
         self.results = list(results)
+        self.dropdown = dropdown
 
     @property
     def all_agree(self) -> bool:
@@ -98,11 +104,30 @@ class AuditTable:
                 for c in (*_COLUMNS, "note")
             )
             body.append(f'<tr class="{cls}">{tds}</tr>')
-        return (
+        table = (
             '<div class="audit-table"><table class="table">'
             f"<thead><tr>{head}</tr></thead><tbody>{''.join(body)}</tbody></table>"
             f"<p><em>{html.escape(self.summary())}</em></p></div>"
         )
+        # Collapsed, so that a chapter ends with its teaching, not its bookkeeping;
+        # open when a verdict disagrees with the text, which a reader must see.
+        if not self.dropdown:
+            return table
+        opened = "" if self.all_agree else " open"
+        return (f'<details class="audit-dropdown"{opened}><summary>{html.escape(self.dropdown_title())}'
+                f"</summary>{table}</details>")
+
+    def dropdown_title(self) -> str:
+        """The one line a chapter's collapsed audit shows: ``Audit: N claims (R reproduced, ...)``."""
+        counts = self.counts()
+        parts = [f"{counts['reproduced']} reproduced", f"{counts['differs']} differ",
+                 f"{counts['not-checkable']} not checkable"]
+        if counts.get("error"):
+            parts.append(f"{counts['error']} failed to recompute")
+        title = f"Audit: {len(self.results)} claims ({', '.join(parts)})"
+        if not self.all_agree:
+            title += f", {len(self.disagreements)} verdict(s) DISAGREE with the text"
+        return title
 
 
 def audit_table(source: str | None = None, prefix: str | Sequence[str] | None = None,
@@ -129,8 +154,9 @@ def audit_table(source: str | None = None, prefix: str | Sequence[str] | None = 
 
 
 def errata(*, registry: Registry | None = None) -> AuditTable:
-    """Every claim whose recomputation differs from the published value (the errata page)."""
-    return audit_table(verdicts=["differs"], registry=registry)
+    """Every claim whose recomputation differs from the published value (the errata page,
+    shown open: there the table is the page's content, not a chapter's bookkeeping)."""
+    return AuditTable(audit_table(verdicts=["differs"], registry=registry).results, dropdown=False)
 
 
 def source_summaries(*, registry: Registry | None = None) -> str:
