@@ -169,3 +169,16 @@ def test_lqr_can_be_told_to_drive() -> None:
     assert not r.fell
     speed = np.gradient(r.position, r.t)[-200:].mean()     # m/s over the last second
     assert speed == pytest.approx(5.0 * 0.04, rel=0.1)     # R * wheel rate (the tilt is steady)
+
+
+def test_what_chapter_4_states_about_sampled_loops() -> None:
+    """Chapter 4: the thesis's PID is unstable in every sampled loop, but other designs are stable at 5 ms."""
+    from coursekit.plants import ROBOT
+    from coursekit.sim.poles import loop_poles
+    from coursekit.sources import cintra2021 as src
+
+    gains = src.EQS86_88_PID_GAINS.value
+    for version in ("published", "corrected"):
+        for T in (0.001, 0.005, 0.02):
+            assert float(np.ravel(loop_poles(ROBOT.transfer_function(version), gains, T).radius)[0]) > 1.0
+    assert bl.rootlocus_design()[1].stable
