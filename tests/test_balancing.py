@@ -168,7 +168,8 @@ def test_lqr_can_be_told_to_drive() -> None:
     r = run(Scenario(6.0, 0.0), Hardware(microstep=8), bl.options_for("LQR"), law=law)
     assert not r.fell
     speed = np.gradient(r.position, r.t)[-200:].mean()     # m/s over the last second
-    assert speed == pytest.approx(5.0 * 0.04, rel=0.1)     # R * wheel rate (the tilt is steady)
+    R = bl.corrected_params().R
+    assert speed == pytest.approx(5.0 * R, rel=0.1)        # R * wheel rate (the tilt is steady)
 
 
 def test_what_chapter_4_states_about_sampled_loops() -> None:

@@ -34,6 +34,7 @@ __all__ = [
     "TELES2019_PRINTED_PLANT",
     "PropellerPendulumParams",
     "TwoWheeledPendulumParams",
+    "corrected_robot_params",
     "describe",
     "validate_positive",
     "STANDARD_GRAVITY",
@@ -291,6 +292,11 @@ class ParameterRow:
     unit: str
     where: str
     term: str
+
+
+def corrected_robot_params() -> TwoWheeledPendulumParams:
+    """Table 3's robot with the chassis inertia of a uniform rectangle (the course's corrected robot)."""
+    return TwoWheeledPendulumParams(chassis_inertia="uniform-rectangle")
 
 
 def describe(params: TwoWheeledPendulumParams | PropellerPendulumParams) -> list[ParameterRow]:

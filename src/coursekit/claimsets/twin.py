@@ -29,7 +29,8 @@ from typing import Any
 import numpy as np
 
 from coursekit.claims import Claim, Tolerance
-from coursekit.sim.twin import MICROSTEPS, Hardware, Scenario, run
+from coursekit.models.twip_nonlinear import simulate_fall
+from coursekit.sim.twin import MICROSTEPS, Hardware, Scenario, corrected_params, run
 from coursekit.sources import cintra2021 as src
 from coursekit.studies import twin as st
 from coursekit.studies import twin_review as rv
@@ -107,19 +108,11 @@ def _oscillation_summary() -> str:
 
 
 def _linearization_summary() -> str:
-    from coursekit.models.twip_nonlinear import simulate_fall
-
-    err = simulate_fall(src.FIG43_RELEASE_ANGLE.value, params=st_params()).max_relative_error
+    err = simulate_fall(src.FIG43_RELEASE_ANGLE.value, params=corrected_params()).max_relative_error
     kp, ki, kd = rv.effective_gains(4)
     return _holds(err > 0.05, f"the linear and nonlinear falls from 3 deg differ by {100 * err:.2f} % over 0.3 s; "
                   f"the robot ran gains of {kp:.0f}, {ki:.0f}, {kd:.3f} (1/4 step, plant units), not the "
                   "designed PID")
-
-
-def st_params() -> Any:
-    from coursekit.sim.twin import corrected_params
-
-    return corrected_params()
 
 
 # ---------------------------------------------------------------- Fig. 44: the push

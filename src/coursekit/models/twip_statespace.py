@@ -63,7 +63,7 @@ from coursekit import validators
 from coursekit.models import twip, twip_nonlinear
 from coursekit.models.diskcache import disk_cached
 from coursekit.models.lti import to_transfer_function
-from coursekit.params import TwoWheeledPendulumParams
+from coursekit.params import TwoWheeledPendulumParams, corrected_robot_params
 
 __all__ = [
     "INPUTS",
@@ -187,9 +187,8 @@ def contact_angular_momentum() -> dict[str, sp.Expr]:
             "gravity_torque_check": sp.simplify(ratio * model.a - P.m_p * P.g * P.l)}
 
 
-def corrected_params() -> TwoWheeledPendulumParams:
-    """Table 3's robot with the chassis inertia of a uniform rectangle (the course's corrected robot)."""
-    return TwoWheeledPendulumParams(chassis_inertia="uniform-rectangle")
+#: The course's corrected robot (one definition: :func:`coursekit.params.corrected_robot_params`).
+corrected_params = corrected_robot_params
 
 
 def _params(params: TwoWheeledPendulumParams | None) -> TwoWheeledPendulumParams:

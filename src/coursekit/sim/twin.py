@@ -35,14 +35,13 @@ it is not counted as balancing.
 from __future__ import annotations
 
 import math
-from collections.abc import Sequence
 from dataclasses import dataclass, field
 from typing import Any
 
 import numpy as np
 
 from coursekit import validators
-from coursekit.params import TwoWheeledPendulumParams
+from coursekit.params import TwoWheeledPendulumParams, corrected_robot_params
 from coursekit.sim.body import Body, body_for
 from coursekit.sim.firmware import Firmware, FirmwareOptions
 from coursekit.sim.imu import ImuModel, specific_force
@@ -57,9 +56,8 @@ _FULL_STEPS = float(src.EQ18_FULL_STEPS_PER_REV.value)
 FALLEN = 80.0
 
 
-def corrected_params() -> TwoWheeledPendulumParams:
-    """Table 3's robot with the chassis inertia of a uniform rectangle (the course's corrected plant)."""
-    return TwoWheeledPendulumParams(chassis_inertia="uniform-rectangle")
+#: The course's corrected robot (one definition: :func:`coursekit.params.corrected_robot_params`).
+corrected_params = corrected_robot_params
 
 
 @dataclass(frozen=True)
@@ -376,12 +374,3 @@ def run(scenario: Scenario, hardware: Hardware = Hardware(), options: FirmwareOp
                    a["ms"].reshape(-1, 2), a["sr"].reshape(-1, 2), a["wr"], a["x"], a["bal"].astype(bool),
                    a["acc"], a["F"], a["thpp"], a["raw"].reshape(-1, 3), fell, a["steps"].reshape(-1, 2))
 
-
-def microstep_modes(modes: Sequence[int] | None = None) -> tuple[int, ...]:
-    """``modes`` checked (default: all of :data:`MICROSTEPS`)."""
-    ms = tuple(MICROSTEPS if modes is None else modes)
-    if not ms:
-        raise ValueError("modes must not be empty")
-    for m in ms:
-        Hardware(microstep=m)
-    return ms

@@ -152,12 +152,8 @@ def run_design(design: str, microstep: int, scenario: Scenario, **hardware: Any)
 
 
 def _bisect(ok: Any, lo: float, hi: float, tol: float) -> float:
-    if not ok(lo):
-        return 0.0
-    while hi - lo > tol:
-        mid = 0.5 * (lo + hi)
-        lo, hi = (mid, hi) if ok(mid) else (lo, mid)
-    return lo
+    """The largest value in ``[lo, hi]`` that is ``ok`` (to ``tol``), 0 if even ``lo`` is not."""
+    return st.bisect_largest(ok, lo, hi, tol) if ok(lo) else 0.0
 
 
 @dataclass(frozen=True)
@@ -207,10 +203,6 @@ def comparison(modes: tuple[int, ...] = (4, 8, 16)) -> list[Comparison]:
     """Every design in every mode the hardware allows (the table of the chapter)."""
     return [comparison_row(d, m) for d in DESIGNS for m in modes]
 
-
-def firmware_effective_gains(microstep: int) -> tuple[float, float, float]:
-    """The listing's gains in the plant's units (for the comparison's text)."""
-    return rv.effective_gains(microstep)
 
 
 # ----------------------------------------------------------------------------- robustness

@@ -201,7 +201,8 @@ class Recovery:
     failure_time: float
 
 
-def _bisect(ok, lo: float, hi: float, tol: float) -> float:  # type: ignore[no-untyped-def]
+def bisect_largest(ok, lo: float, hi: float, tol: float) -> float:  # type: ignore[no-untyped-def]
+    """Bisection for the boundary of ``ok``: ``ok(lo)`` is taken as true; returns the last true point, to ``tol``."""
     while hi - lo > tol:
         mid = 0.5 * (lo + hi)
         lo, hi = (mid, hi) if ok(mid) else (lo, mid)
@@ -230,7 +231,7 @@ def recoverable_tilt(microstep: int, config: str = "stability", engage_angle: fl
         return Recovery(0.98 * top, "engage-angle", math.nan)
     if not attempt(tol).balanced:
         return Recovery(0.0, first_limit(attempt(tol))[0], math.nan)
-    best = _bisect(lambda x: attempt(x).balanced, tol, 0.98 * top, tol)
+    best = bisect_largest(lambda x: attempt(x).balanced, tol, 0.98 * top, tol)
     beyond = attempt(best + tol)
     name, when = first_limit(beyond)
     return Recovery(best, name if name != "none" else "falls", when)
@@ -247,15 +248,11 @@ def largest_push(microstep: int, config: str = "stability", tol: float = 0.005) 
     hi = 0.05
     while ok(hi) and hi < 10.0:
         hi *= 2.0
-    best = _bisect(ok, hi / 2.0 if hi > 0.05 else tol, hi, tol)
+    best = bisect_largest(ok, hi / 2.0 if hi > 0.05 else tol, hi, tol)
     beyond = push(microstep, round(best + tol, 6), config, duration=5.0)
     name, when = first_limit(beyond)
     return Recovery(best, name if name != "none" else "falls", when)
 
-
-def modes() -> tuple[int, ...]:
-    """The micro-step modes every experiment is run in."""
-    return MICROSTEPS
 
 
 def credible_modes(config: str = "stability") -> tuple[int, ...]:
