@@ -64,6 +64,7 @@ sphinx:
   extra_extensions:
     - sphinx_exercise
     - coursekit.sphinx_offline
+    - coursekit.sphinx_a11y        # accessibility fixes to the theme's, MyST-NB's and docutils' markup
   config:
     language: en
     numfig: true

@@ -25,12 +25,12 @@ PACKAGE = ROOT / "src" / "coursekit"
 
 #: The layers of the target layout, highest first (DESIGN.md; the layers contract).
 LAYERS = (
-    "views", "claimsets", "claims", "studies", "sim", "design", "plants", "models",
+    "views | exercises", "claimsets", "claims", "studies", "sim", "design", "plants", "models",
     "params", "sources", "metrics", "numerics", "validators",
 )
 #: Top-level modules outside the layers: the command line, the Sphinx extension and the
 #: book build driver.
-ON_TOP = ("__main__", "sphinx_offline", "booktools")
+ON_TOP = ("__main__", "sphinx_offline", "sphinx_a11y", "booktools")
 
 MAX_LINES = 500
 LONG_MODULE_REASON = "over 500 lines because"
@@ -84,8 +84,9 @@ def test_layers_contract_is_the_target_layout() -> None:
 @pytest.mark.parametrize("layer", LAYERS)
 def test_every_layer_exists(layer: str) -> None:
     """Optional layers of the contract, written ``(name)``, must exist all the same."""
-    assert (PACKAGE / layer).is_dir() or (PACKAGE / f"{layer}.py").is_file(), (
-        f"coursekit.{layer} is missing")
+    for name in layer.split(" | "):
+        assert (PACKAGE / name).is_dir() or (PACKAGE / f"{name}.py").is_file(), (
+            f"coursekit.{name} is missing")
 
 
 def test_claims_core_contract_is_declared() -> None:
