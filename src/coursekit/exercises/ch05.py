@@ -4,5 +4,66 @@ from __future__ import annotations
 
 from coursekit.exercises import Exercise
 
+#: Exercise ch5.ex1: the tighter overshoot requirement (%); the settling time stays at the thesis's.
+EX1_OVERSHOOT_PCT = 5.0
+#: Exercise ch5.ex2: where the PI zero is moved (its location is s = -EX2_PI_ZERO).
+EX2_PI_ZERO = 1.0
+
+
+def _requirements() -> tuple[float, float]:
+    from coursekit.sources import cintra2021 as src
+
+    return float(src.SECTION_5_3_OVERSHOOT.value), float(src.SECTION_5_3_SETTLING_TIME.value)
+
+
+def _pd_zero(overshoot_pct: float, settling_time: float) -> float:
+    from coursekit.design import rootlocus as rl
+    from coursekit.design import specs
+    from coursekit.plants import ROBOT
+
+    G = ROBOT.linear("published").tf
+    Pd = specs.design_pole(overshoot_pct, settling_time)
+    rules = rl.rule_sign(G, controller_gain=+1.0)
+    return float(rl.zero_for_angle(Pd, rl.angle_deficiency(G, Pd, gain_sign=rules)))
+
+
+def _pd_zero_tighter() -> float:
+    _, ts = _requirements()
+    return _pd_zero(EX1_OVERSHOOT_PCT, ts)
+
+
+def _kp_with_moved_pi_zero() -> float:
+    from coursekit.design import rootlocus as rl
+    from coursekit.design import specs
+    from coursekit.plants import ROBOT
+
+    os_, ts = _requirements()
+    G = ROBOT.linear("published").tf
+    zc = _pd_zero(os_, ts)
+    K = rl.gain_for_point(G * rl.pid_from_zeros(zc, EX2_PI_ZERO, 1.0), specs.design_pole(os_, ts))
+    return float(rl.pid_gains(zc, EX2_PI_ZERO, K)[0])
+
+
 #: Chapter 5's exercises, in the order the chapter asks them.
-EXERCISES: list[Exercise] = []
+EXERCISES: list[Exercise] = [
+    Exercise(
+        id="ch5.ex1",
+        question="Tighten the overshoot requirement to 5 % (settling time still 0.5 s) and redo the PD design: "
+                 "where must the PD zero z_c go (the zero is at s = -z_c)?",
+        answer=_pd_zero_tighter,
+        hint="Recompute P_d with specs.design_pole(5.0, 0.5), then the angle deficiency with the same gain-sign "
+             "rule (rl.rule_sign) and rl.zero_for_angle; a tighter overshoot lowers P_d's angle, so the zero moves.",
+        kind="design",
+        rel_tol=1e-4,
+    ),
+    Exercise(
+        id="ch5.ex2",
+        question="Move the PI zero from s = -0.1 to s = -1 (keep the thesis's PD zero and design pole): "
+                 "what proportional gain K_p does the design give?",
+        answer=_kp_with_moved_pi_zero,
+        hint="Recompute K = rl.gain_for_point(G * rl.pid_from_zeros(z_c, 1.0, 1.0), P_d), then "
+             "rl.pid_gains(z_c, 1.0, K); K_p = K (z_c + z_i).",
+        kind="change-parameter",
+        rel_tol=1e-4,
+    ),
+]

@@ -1,8 +1,83 @@
-"""Chapter 7's checked coding exercises (see :mod:`coursekit.exercises`)."""
+"""Chapter 7's checked coding exercises (see :mod:`coursekit.exercises`).
+
+Each runs the twin a few times (well under a second in all); the scenarios are the
+chapter's exercises ``ex-twin-kp``, ``ex-twin-imu`` and ``ex-twin-noise``.
+"""
 
 from __future__ import annotations
 
 from coursekit.exercises import Exercise
 
+#: The scan of exercise ch7.ex1: integer stability gains K_p from 1 to 39.
+KP_SCAN = range(1, 40)
+#: Exercise ch7.ex3's seeds.
+NOISE_SEEDS = range(5)
+
+
+def _smallest_kp() -> float:
+    from coursekit.sim.twin import Hardware, Scenario, run
+    from coursekit.studies import twin as st
+
+    for kp in KP_SCAN:
+        options = st.CONFIGS["stability"].with_(stability_gains=(float(kp), 1.0, 2.0))
+        if run(Scenario(4.0, 3.0), Hardware(microstep=8), options).balanced:
+            return float(kp)
+    raise ValueError("no stability gain of the scan balances the twin")  # pragma: no cover
+
+
+def _imu_error_at_top() -> float:
+    import numpy as np
+
+    from coursekit.sim.twin import Hardware, Push, Scenario, corrected_params, run
+    from coursekit.studies import twin as st
+
+    r = run(Scenario(4.0, 0.0, push=Push(2.0, 0.1, 2.0)), Hardware(microstep=4, imu_height=corrected_params().H),
+            st.CONFIGS["stability"])
+    return float(np.max(np.abs(r.estimate - r.tilt)))
+
+
+def _noisy_oscillation() -> float:
+    from coursekit.sim.twin import Hardware, Scenario, run
+    from coursekit.studies import twin as st
+
+    runs = [run(Scenario(6.0, 3.0), Hardware(microstep=8, noise=True, bias=True, seed=s), st.CONFIGS["stability"])
+            for s in NOISE_SEEDS]
+    return float(max(st.regulation(r).oscillation for r in runs))
+
+
 #: Chapter 7's exercises, in the order the chapter asks them.
-EXERCISES: list[Exercise] = []
+EXERCISES: list[Exercise] = [
+    Exercise(
+        id="ch7.ex1",
+        question="What is the smallest integer stability K_p (K_i = 1, K_d = 2) for which the 3 deg release "
+                 "balances in 1/8 step with the speed loop off?",
+        answer=_smallest_kp,
+        hint="Scan kp = 1, 2, 3, ... with run(Scenario(4.0, 3.0), Hardware(microstep=8), "
+             "st.CONFIGS['stability'].with_(stability_gains=(kp, 1.0, 2.0))) and stop at the first .balanced.",
+        kind="find-limit",
+        abs_tol=0.5,
+        rel_tol=1e-9,
+    ),
+    Exercise(
+        id="ch7.ex2",
+        question="With the IMU at the top of the chassis (imu_height = corrected_params().H), 1/4 step, pushed "
+                 "with Push(2.0, 0.1, 2.0): what is the largest |estimate - tilt|, in degrees?",
+        answer=_imu_error_at_top,
+        hint="Run Scenario(4.0, 0.0, push=Push(2.0, 0.1, 2.0)) with Hardware(microstep=4, imu_height=H) and "
+             "st.CONFIGS['stability'], then take np.max(np.abs(run.estimate - run.tilt)).",
+        kind="change-parameter",
+        rel_tol=1e-3,
+        unit=" deg",
+    ),
+    Exercise(
+        id="ch7.ex3",
+        question="With noise and bias on (seeds 0 to 4, 1/8 step, 3 deg release over 6 s): what is the largest "
+                 "residual oscillation st.regulation(run).oscillation, in degrees?",
+        answer=_noisy_oscillation,
+        hint="Run Scenario(6.0, 3.0) with Hardware(microstep=8, noise=True, bias=True, seed=s) for s in range(5) "
+             "and take the max of st.regulation(r).oscillation.",
+        kind="compute",
+        rel_tol=1e-3,
+        unit=" deg",
+    ),
+]

@@ -1,0 +1,150 @@
+"""The block diagrams (coursekit.views.figures.block_diagrams): each draws the expected blocks and signal
+labels, and each connection runs from its source element's edge into its target element (direction)."""
+
+from __future__ import annotations
+
+import matplotlib
+
+matplotlib.use("Agg")
+
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+import pytest  # noqa: E402
+from matplotlib.figure import Figure  # noqa: E402
+
+from coursekit.views.figures import block_diagrams as bd  # noqa: E402
+
+EXPECTED = {
+    "continuous": (
+        bd.continuous_loop,
+        {"$C(s)$", "$G(s)$", "$R(s)$", "$E(s)$", r"$s\Theta_r(s)$", r"$\Theta_p(s)$", "reference", "error", "tilt"},
+        {"reference->error", "error->C", "C->G", "G->tilt", "branch->error"},
+    ),
+    "sampled": (
+        lambda: bd.sampled_loop(0.005),
+        {"$C(z)$", "ZOH", "$G(s)$", "$T$ = 5 ms", "$r[k]$", "$e[k]$", "$u[k]$", "$u(t)$", r"$\theta_p(t)$",
+         r"$\theta_p[k] = \theta_p(kT)$", "zero-order hold"},
+        {"reference->error", "error->C", "C->ZOH", "ZOH->G", "G->tilt", "branch->sampler", "sampler->error"},
+    ),
+    "cascade": (
+        bd.firmware_cascade,
+        {"speed PID\nspeed_pid", "stability PID\nstability_pid", "setSpeedMotor\n$\\pm$MAX_ACCEL", "stepper\nmotors",
+         "IMU\nMPU-6050", "complementary\nfilter, Eq. (103)", "throttle", "target_angle", "control_output",
+         "speed_motor", "estimated_speed", "current_angle", r"$\hat\theta_p$", "ay, az, gx"},
+        {"throttle->speed error", "speed error->speed PID", "speed PID->angle error", "angle error->stability PID",
+         "stability PID->setSpeedMotor", "setSpeedMotor->steppers", "steppers->body", "body->IMU",
+         "IMU->complementary filter", "complementary filter->angle error", "angle branch->speed estimate",
+         "motor branch->speed estimate", "speed estimate->speed filter", "speed filter->speed error"},
+    ),
+    "state feedback": (
+        bd.state_feedback_loop,
+        {"$-K$", "ZOH", r"$\dot x = A x + B u$", "Kalman filter", "$u[k]$", "$u(t)$", "$y$", r"$\hat x[k]$"},
+        {"gain->ZOH", "ZOH->robot", "robot->estimator", "u branch->estimator", "estimator->gain"},
+    ),
+}
+
+
+def _elements(fig):
+    """name -> (kind, centre, half-width, half-height) of every drawn block, junction and point."""
+    out = {}
+    (ax,) = fig.axes
+    for p in ax.patches:
+        gid = p.get_gid() or ""
+        kind, _, name = gid.partition(":")
+        if kind == "block":
+            x, y = p.get_xy()
+            out[name] = ("block", np.array([x + p.get_width() / 2, y + p.get_height() / 2]),
+                         p.get_width() / 2, p.get_height() / 2)
+        elif kind == "sum":
+            out[name] = ("sum", np.array(p.center), p.radius, p.radius)
+    for line in ax.lines:
+        kind, _, name = (line.get_gid() or "").partition(":")
+        if kind == "point":
+            out[name] = ("point", np.array([line.get_xdata()[0], line.get_ydata()[0]]), 0.0, 0.0)
+    return out
+
+
+def _on_edge(pt, element, tol=1e-6):
+    kind, c, hw, hh = element
+    d = np.asarray(pt) - c
+    if kind == "sum":
+        return abs(np.hypot(*d) - hw) < tol
+    if kind == "point":
+        return np.hypot(*d) < tol
+    inside = abs(d[0]) <= hw + tol and abs(d[1]) <= hh + tol
+    return inside and (abs(abs(d[0]) - hw) < tol or abs(abs(d[1]) - hh) < tol)
+
+
+@pytest.fixture(autouse=True)
+def _close_figures():
+    yield
+    plt.close("all")
+
+
+@pytest.mark.parametrize("name", list(EXPECTED))
+def test_diagram_draws_its_blocks_and_signal_labels(name):
+    make, labels, _ = EXPECTED[name]
+    fig = make()
+    assert isinstance(fig, Figure)
+    drawn = set(bd.texts(fig))
+    assert labels <= drawn, f"missing: {labels - drawn}"
+
+
+@pytest.mark.parametrize("name", list(EXPECTED))
+def test_diagram_connections_run_from_source_edge_into_target(name):
+    make, _, wanted = EXPECTED[name]
+    fig = make()
+    conns = bd.connections(fig)
+    gids = [a.get_gid() for a in conns]
+    assert sorted(gids) == sorted(wanted), "the connections drawn are not the expected ones"
+    assert all(a.arrow_patch is not None and a.arrow_patch.get_arrowstyle() is not None for a in conns)
+    elements = _elements(fig)
+    (ax,) = fig.axes
+    for a in conns:
+        src, dst = a.get_gid().split("->")
+        # the head ends on the target's edge (or at an unmarked terminal) and points into it
+        if dst in elements:
+            assert _on_edge(a.xy, elements[dst]), f"{a.get_gid()}: head not on {dst}'s edge"
+            direction = np.asarray(a.xy) - np.asarray(a.xyann)
+            assert np.dot(direction, elements[dst][1] - np.asarray(a.xy)) >= 0, f"{a.get_gid()} points away"
+        # the route starts on the source's edge (its first segment, or the head's tail)
+        lines = [ln for ln in ax.lines if ln.get_gid() == a.get_gid()]
+        start = (lines[0].get_xdata()[0], lines[0].get_ydata()[0]) if lines else a.xyann
+        if src in elements:
+            assert _on_edge(start, elements[src]), f"{a.get_gid()}: does not start on {src}'s edge"
+
+
+def test_feedback_enters_the_junction_with_a_minus_sign():
+    for make in (bd.continuous_loop, lambda: bd.sampled_loop(None)):
+        fig = make()
+        (ax,) = fig.axes
+        signs = {t.get_gid(): t.get_text() for t in ax.texts if (t.get_gid() or "").startswith("sign:")}
+        assert signs == {"sign:error:left": "+", "sign:error:bottom": "\u2212"}
+        (fb,) = [a for a in bd.connections(fig) if a.get_gid().endswith("->error") and
+                 not a.get_gid().startswith("reference")]
+        assert fb.xyann[1] < fb.xy[1], "the feedback does not enter the junction from below"
+
+
+def test_sampled_loop_without_a_value_writes_T_only_and_primitives_refuse_bad_input():
+    assert "$T$" in bd.texts(bd.sampled_loop())
+    fig, ax = plt.subplots()
+    with pytest.raises(ValueError, match="signs"):
+        bd.summing_junction(ax, "s", 0, 0, {"left": "*"})
+    node = bd.block(ax, "b", 0, 0, "x")
+    with pytest.raises(ValueError, match="side"):
+        node.port("middle")
+    with pytest.raises(ValueError, match="route"):
+        bd.arrow(ax, node, node, [(0, 0)])
+
+
+def test_the_direction_check_can_fail():
+    """A connection drawn backwards (its head on the source) is caught by the edge checks."""
+    fig, ax = plt.subplots()
+    a = bd.block(ax, "a", 0.0, 0.0, "A")
+    b = bd.block(ax, "b", 3.0, 0.0, "B")
+    bd.arrow(ax, a, b, [b.port("left"), a.port("right")])  # named a->b, drawn b->a
+    (conn,) = bd.connections(fig)
+    elements = _elements(fig)
+    assert conn.get_gid() == "a->b"
+    assert not _on_edge(conn.xy, elements["b"])
+    assert _on_edge(conn.xy, elements["a"])
