@@ -4,5 +4,61 @@ from __future__ import annotations
 
 from coursekit.exercises import Exercise
 
+#: How much higher the centre of mass of exercise ch3.ex1 sits than Table 3's.
+EX1_LENGTH_FACTOR = 2.0
+
+
+def _pole(l: float | None = None) -> float:  # noqa: E741 - the source's symbol
+    """The corrected plant's unstable pole, rad/s, with Table 3's ``l`` changed to ``l``."""
+    import control
+
+    from coursekit.params import TwoWheeledPendulumParams
+    from coursekit.plants import ROBOT
+
+    p = TwoWheeledPendulumParams() if l is None else TwoWheeledPendulumParams(l=l)
+    return float(max(control.poles(ROBOT.transfer_function("corrected", params=p)).real))
+
+
+def _pole_with_higher_com() -> float:
+    from coursekit.params import TwoWheeledPendulumParams
+
+    return _pole(EX1_LENGTH_FACTOR * TwoWheeledPendulumParams().l)
+
+
+def _fastest_falling_length() -> float:
+    from scipy.optimize import minimize_scalar
+
+    from coursekit.params import TwoWheeledPendulumParams
+
+    p = TwoWheeledPendulumParams()
+    best = minimize_scalar(lambda length: -_pole(length), bounds=(0.2 * p.l, p.H),
+                           method="bounded", options={"xatol": 1e-7})
+    return float(best.x)
+
+
 #: Chapter 3's exercises, in the order the chapter asks them.
-EXERCISES: list[Exercise] = []
+EXERCISES: list[Exercise] = [
+    Exercise(
+        id="ch3.ex1",
+        question="Move the centre of mass twice as high as Table 3's (l = 0.090 m, nothing else "
+                 "changed). What is the unstable open-loop pole of the corrected plant, in rad/s?",
+        answer=_pole_with_higher_com,
+        hint="Build TwoWheeledPendulumParams(l=0.090), pass it as params= to "
+             "ROBOT.transfer_function('corrected', ...) and take the positive pole; it barely moves, "
+             "because l also grows the inertia about the axle.",
+        kind="change-parameter",
+        rel_tol=1e-4,
+        unit=" rad/s",
+    ),
+    Exercise(
+        id="ch3.ex2",
+        question="For the corrected plant, which axle-to-centre-of-mass distance l makes the robot "
+                 "fall fastest (the largest unstable pole), in metres?",
+        answer=_fastest_falling_length,
+        hint="The squared pole is B / (A + E + (C + D) R) with l inside A, B, C and E; set its "
+             "derivative in l to zero with SymPy (or scan l numerically): l = sqrt((J_p + D R) / m_p).",
+        kind="derive",
+        rel_tol=1e-3,
+        unit=" m",
+    ),
+]

@@ -1,0 +1,202 @@
+"""Plausibility checks of the robot's parameters (chapter 2, before the model uses them).
+
+Before a chapter builds on cintra2021's Table 3 and on its Eq. (64), it checks them
+against physics a student should know: masses and inertias are positive; no body of
+mass ``m`` that fits in an ``L x H`` rectangle can have more inertia about its centre
+than ``m (L^2 + H^2) / 4`` (all the mass in the corners); the inertia about the axle is
+at least the point-mass value ``m_p l^2``; a wheel of radius ``R`` has at most the
+inertia of a thin ring, ``m_r R^2``, and Table 3's value should be the disc's
+``m_r R^2 / 2`` that Eq. (63) says it is; the centre of mass lies within the chassis's
+height; and the open-loop unstable pole cannot exceed what the geometry allows.
+
+Each check is a :class:`~coursekit.claims.Claim` whose ``published`` value is the
+source's number and whose ``recompute`` gives the bound (or the value) physics
+allows; its ``compare`` function is the inequality. A check that fails is a
+``differs`` claim with cause ``inconsistent-data`` and a note on what it means for
+the design.
+
+The bounds are plain functions of the numbers (:func:`chassis_inertia_bound`, ...)
+and :func:`claims` takes the numbers as a mapping, so a test can feed it a
+deliberately bad value (a negative mass, an inertia too large) and see the check fail;
+:class:`coursekit.params.TwoWheeledPendulumParams` itself refuses non-positive values.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Mapping
+
+from coursekit.claims import Claim, Tolerance
+from coursekit.sources import cintra2021 as cintra
+
+__all__ = [
+    "axle_inertia_bound",
+    "chassis_inertia_bound",
+    "claims",
+    "fixed_axle_pole",
+    "pendulum_pole_bound",
+    "published_pole",
+    "table3",
+    "wheel_disc_inertia",
+    "wheel_ring_bound",
+]
+
+#: Claim-id prefix of this module.
+PREFIX = "twip.plaus"
+
+
+def table3() -> dict[str, float]:
+    """Table 3's numbers as printed, by the course's names (``J_p``, ``J_r`` the table's)."""
+    return {
+        "g": cintra.TABLE3_GRAVITY.value,
+        "m_p": cintra.TABLE3_CHASSIS_MASS.value,
+        "J_p": cintra.TABLE3_CHASSIS_INERTIA.value,
+        "R": cintra.TABLE3_WHEEL_RADIUS.value,
+        "J_r": cintra.TABLE3_WHEEL_INERTIA.value,
+        "m_r": cintra.TABLE3_WHEEL_MASS.value,
+        "H": cintra.TABLE3_CHASSIS_HEIGHT.value,
+        "L": cintra.TABLE3_CHASSIS_WIDTH.value,
+        "l": cintra.TABLE3_AXLE_TO_COM.value,
+    }
+
+
+def chassis_inertia_bound(m_p: float, L: float, H: float) -> float:  # noqa: N803 - the source's symbols
+    """The most inertia about its centre a body of mass ``m_p`` inside an ``L x H`` box can
+    have: all the mass in the four corners, ``m_p ((L/2)^2 + (H/2)^2)``."""
+    return m_p * (L**2 + H**2) / 4
+
+
+def axle_inertia_bound(m_p: float, l: float) -> float:  # noqa: E741
+    """The least inertia about the axle of a mass ``m_p`` whose centre is ``l`` away: ``m_p l^2``."""
+    return m_p * l**2
+
+
+def wheel_disc_inertia(m_r: float, R: float) -> float:  # noqa: N803
+    """A uniform disc's inertia about its axis, ``m_r R^2 / 2`` (Eq. (63))."""
+    return m_r * R**2 / 2
+
+
+def wheel_ring_bound(m_r: float, R: float) -> float:  # noqa: N803
+    """The most inertia a wheel of mass ``m_r`` within radius ``R`` can have: a thin ring."""
+    return m_r * R**2
+
+
+def pendulum_pole_bound(g: float, l: float) -> float:  # noqa: E741
+    """``sqrt(g / l)``: how fast a point mass on a massless rod of length ``l`` falls; a body
+    with inertia of its own falls more slowly."""
+    return math.sqrt(g / l)
+
+
+def fixed_axle_pole(numbers: Mapping[str, float]) -> float:
+    """The falling rate of the chassis on an axle held still, ``sqrt(m_p g l / (J_p + m_p l^2))``.
+
+    With the wheel-rate input at zero, the linear model keeps the axle still; the motor's
+    reaction on the chassis can only slow the fall (it adds ``m_p l R`` to the inertia),
+    so no correct plant with a wheel-rate input has a faster unstable pole than this.
+    """
+    n = numbers
+    return math.sqrt(n["m_p"] * n["g"] * n["l"] / (n["J_p"] + n["m_p"] * n["l"] ** 2))
+
+
+def published_pole() -> float:
+    """The unstable pole of Eq. (64) as printed, ``sqrt(91.4209)`` rad/s."""
+    return math.sqrt(-cintra.EQ64_PLANT.value[1])
+
+
+def _all_positive(published: object, _: object) -> bool:
+    values = published if isinstance(published, (tuple, list)) else (published,)
+    return all(isinstance(v, (int, float)) and math.isfinite(v) and v > 0 for v in values)
+
+
+def _at_most(published: float, bound: float) -> bool:
+    return published <= bound
+
+
+def _at_least(published: float, bound: float) -> bool:
+    return published >= bound
+
+
+def _between_zero_and(published: float, bound: float) -> bool:
+    return 0 < published <= bound
+
+
+def claims(numbers: Mapping[str, float] | None = None) -> list[Claim]:
+    """The plausibility checks of Table 3 and Eq. (64) (``numbers`` replaces Table 3's)."""
+    n = dict(table3() if numbers is None else numbers)
+    src, tab = "cintra2021", "Table 3"
+    return [
+        Claim(
+            id=f"{PREFIX}.masses_positive", source=src, where=tab,
+            quantity="chassis and wheel masses (m_p, m_r) are positive",
+            published=(n["m_p"], n["m_r"]), unit="kg",
+            recompute=lambda: (0.0, 0.0), compare=_all_positive, verdict="reproduced",
+            note="Both masses are positive; recomputed is the lower bound 0.",
+        ),
+        Claim(
+            id=f"{PREFIX}.inertias_positive", source=src, where=tab,
+            quantity="chassis and wheel inertias (J_p, J_r) are positive",
+            published=(n["J_p"], n["J_r"]), unit="kg m^2",
+            recompute=lambda: (0.0, 0.0), compare=_all_positive, verdict="reproduced",
+            note="Both inertias are positive; recomputed is the lower bound 0.",
+        ),
+        Claim(
+            id=f"{PREFIX}.chassis_inertia_box", source=src, where=tab,
+            quantity="J_p at most m_p (L^2 + H^2) / 4, the most a mass inside L x H can have",
+            published=n["J_p"], unit="kg m^2",
+            recompute=lambda: chassis_inertia_bound(n["m_p"], n["L"], n["H"]),
+            compare=_at_most, verdict="reproduced",
+            note="Table 3's J_p is below the all-mass-in-the-corners bound, so it fits the stated "
+                 "mass and size (the bound is about 1.7 times larger).",
+        ),
+        Claim(
+            id=f"{PREFIX}.axle_inertia_point_mass", source=src, where=tab,
+            quantity="inertia about the axle J_p + m_p l^2 at least the point-mass m_p l^2",
+            published=n["J_p"] + n["m_p"] * n["l"] ** 2, unit="kg m^2",
+            recompute=lambda: axle_inertia_bound(n["m_p"], n["l"]),
+            compare=_at_least, verdict="reproduced",
+            note="The parallel-axis theorem: the inertia the fall feels is at least m_p l^2, and "
+                 "with Table 3's J_p it is more than three times that.",
+        ),
+        Claim(
+            id=f"{PREFIX}.wheel_disc", source=src, where=tab,
+            quantity="J_r equals a uniform disc's m_r R^2 / 2, as Eq. (63) says",
+            published=n["J_r"], unit="kg m^2",
+            recompute=lambda: wheel_disc_inertia(n["m_r"], n["R"]),
+            tolerance=Tolerance(rel=0.01), verdict="reproduced",
+            note="Table 3's J_r is the disc of the stated mass and radius, within 1 %.",
+        ),
+        Claim(
+            id=f"{PREFIX}.wheel_ring_bound", source=src, where=tab,
+            quantity="J_r at most a thin ring's m_r R^2",
+            published=n["J_r"], unit="kg m^2",
+            recompute=lambda: wheel_ring_bound(n["m_r"], n["R"]),
+            compare=_at_most, verdict="reproduced",
+            note="No wheel of this mass within this radius can have more inertia than a ring; "
+                 "Table 3's is half of that.",
+        ),
+        Claim(
+            id=f"{PREFIX}.com_in_chassis", source=src, where=tab,
+            quantity="centre of mass within the chassis's height: 0 < l <= H",
+            published=n["l"], unit="m",
+            recompute=lambda: n["H"], compare=_between_zero_and, verdict="reproduced",
+            note="l is under a third of the chassis's height: the motors and battery sit low.",
+        ),
+        Claim(
+            id=f"{PREFIX}.pole_pendulum_bound", source=src, where="Eq. (64)",
+            quantity="unstable pole at most sqrt(g / l), a point mass on a rod of length l",
+            published=published_pole(), unit="rad/s",
+            recompute=lambda: pendulum_pole_bound(n["g"], n["l"]),
+            compare=_at_most, verdict="reproduced",
+            note="Eq. (64)'s pole is below the point-mass bound, as a body with its own inertia must be.",
+        ),
+        Claim(
+            id=f"{PREFIX}.pole_fixed_axle", source=src, where="Eq. (64)",
+            quantity="unstable pole at most sqrt(m_p g l / (J_p + m_p l^2)), the chassis on a still axle",
+            published=published_pole(), unit="rad/s",
+            recompute=lambda: fixed_axle_pole(n),
+            compare=_at_most, verdict="differs", cause="inconsistent-data",
+            note="Eq. (64) falls faster than Table 3's chassis can on an axle held still, so plant "
+                 "and parameters disagree (the sign of Eq. (58)); a design tuned on Eq. (64) "
+                 "expects a faster fall than the robot's.",
+        ),
+    ]

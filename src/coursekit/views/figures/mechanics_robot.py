@@ -1,0 +1,238 @@
+"""Drawings of the two-wheeled robot's mechanics: a side-view sketch and the two
+free-body diagrams (chapters 1 and 2).
+
+Each function returns a matplotlib :class:`~matplotlib.figure.Figure` drawn to scale
+from :class:`coursekit.params.TwoWheeledPendulumParams` (wheel radius ``R``, chassis
+width ``L`` and height ``H``, axle-to-centre-of-mass distance ``l``), with the symbols
+of the notation page (book/notation.md).
+
+Sign conventions (those of :mod:`coursekit.models.twip`): ``x`` to the right; the tilt
+``theta_p`` from the upward vertical, positive when the chassis leans towards ``+x``
+(clockwise in the drawing); the wheel angle ``theta_r`` and every torque positive
+clockwise. ``H_D``, ``P_D`` are the horizontal and vertical forces the right axle
+exerts on the chassis, drawn positive (right, up) on the chassis; the wheel feels
+them reversed (Newton's third law). The ground pushes the wheel forward with the
+friction ``H_fD``; the motor turns the wheel with ``C_D`` (clockwise) and its stator,
+bolted to the chassis, takes the reaction (counter-clockwise on the chassis).
+
+So that a test can read what is drawn, every force or torque is an
+:class:`~matplotlib.text.Annotation` arrow with ``gid`` ``"force:NAME"`` or
+``"torque:NAME"`` (a coordinate: ``"coord:NAME"``), from its tail (``xyann``) to its
+head (``xy``), and its label is a :class:`~matplotlib.text.Text` with ``gid``
+``"label:NAME"``. A torque's arrow runs along an arc around the point stored as the
+annotation's attribute ``centre``.
+"""
+
+from __future__ import annotations
+
+import math
+
+import matplotlib.pyplot as plt
+from matplotlib.axes import Axes
+from matplotlib.figure import Figure
+from matplotlib.patches import Circle, Polygon
+
+from coursekit.params import TwoWheeledPendulumParams
+
+__all__ = ["chassis_fbd", "robot_sketch", "wheel_fbd", "DEFAULT_TILT_DEG"]
+
+#: The tilt at which the sketch and the chassis's diagram are drawn, degrees (positive:
+#: leaning towards +x). Large enough to see, small enough to read as "near upright".
+DEFAULT_TILT_DEG = 15.0
+
+_FORCE = "#c0392b"
+_TORQUE = "#8e44ad"
+_COORD = "#2c3e50"
+_BODY = "#d6e4f0"
+
+
+def _label(ax: Axes, name: str, xy: tuple[float, float], text: str, color: str, **kw: object) -> None:
+    opts: dict[str, object] = {"fontsize": 12, "ha": "center", "va": "center", **kw}
+    ax.text(xy[0], xy[1], text, color=color, gid=f"label:{name}", **opts)  # type: ignore[arg-type]
+
+
+def _arrow(ax: Axes, kind: str, name: str, tail: tuple[float, float], head: tuple[float, float],
+           color: str, rad: float = 0.0, lw: float = 2.0) -> None:
+    style = f"arc3,rad={rad}"
+    ann = ax.annotate("", xy=head, xytext=tail, gid=f"{kind}:{name}",
+                      arrowprops={"arrowstyle": "-|>", "color": color, "lw": lw,
+                                  "shrinkA": 0, "shrinkB": 0, "connectionstyle": style,
+                                  "mutation_scale": 14})
+    ann.centre = None  # type: ignore[attr-defined]
+
+
+def _force(ax: Axes, name: str, point: tuple[float, float], vector: tuple[float, float], text: str,
+           label_at: tuple[float, float] | None = None, kind: str = "force", color: str = _FORCE) -> None:
+    """An arrow starting at ``point`` along ``vector`` (a push or pull at that point)."""
+    head = (point[0] + vector[0], point[1] + vector[1])
+    _arrow(ax, kind, name, point, head, color)
+    if label_at is None:
+        label_at = (head[0] + 0.18 * vector[0], head[1] + 0.18 * vector[1])
+    _label(ax, name, label_at, text, color)
+
+
+def _torque(ax: Axes, name: str, centre: tuple[float, float], radius: float, clockwise: bool,
+            text: str, start_deg: float = 135.0, sweep_deg: float = 90.0, kind: str = "torque",
+            color: str = _TORQUE) -> None:
+    """A curved arrow around ``centre``, clockwise or counter-clockwise."""
+    a0 = math.radians(start_deg)
+    a1 = a0 - math.radians(sweep_deg) if clockwise else a0 + math.radians(sweep_deg)
+    tail = (centre[0] + radius * math.cos(a0), centre[1] + radius * math.sin(a0))
+    head = (centre[0] + radius * math.cos(a1), centre[1] + radius * math.sin(a1))
+    # arc3 bends the chord to the right of tail->head for rad > 0: away from the centre
+    # when turning clockwise
+    chord = math.radians(sweep_deg)
+    rad = (1 - math.cos(chord / 2)) / (2 * math.sin(chord / 2))  # the circle's sagitta / chord
+    _arrow(ax, kind, name, tail, head, color, rad=-rad if clockwise else rad)
+    ann = [a for a in ax.texts if a.get_gid() == f"{kind}:{name}"][-1]
+    ann.centre = centre  # type: ignore[attr-defined]
+    mid = (a0 + a1) / 2
+    _label(ax, name, (centre[0] + 1.3 * radius * math.cos(mid), centre[1] + 1.3 * radius * math.sin(mid)),
+           text, color)
+
+
+def _chassis(ax: Axes, p: TwoWheeledPendulumParams, axle: tuple[float, float], tilt: float) -> None:
+    """The chassis as an L x H rectangle whose lower edge holds the axle, tilted by ``tilt``."""
+    c, s = math.cos(tilt), math.sin(tilt)
+
+    def rot(u: float, v: float) -> tuple[float, float]:  # body frame (u across, v along) -> world
+        return (axle[0] + u * c + v * s, axle[1] - u * s + v * c)
+
+    corners = [rot(-p.L / 2, 0.0), rot(p.L / 2, 0.0), rot(p.L / 2, p.H), rot(-p.L / 2, p.H)]
+    ax.add_patch(Polygon(corners, closed=True, facecolor=_BODY, edgecolor="0.3", lw=1.2, gid="chassis"))
+    top = rot(0.0, p.H * 1.05)
+    ax.plot([axle[0], top[0]], [axle[1], top[1]], color="0.4", lw=0.8, ls="-.")
+
+
+def _com(p: TwoWheeledPendulumParams, axle: tuple[float, float], tilt: float) -> tuple[float, float]:
+    return (axle[0] + p.l * math.sin(tilt), axle[1] + p.l * math.cos(tilt))
+
+
+def _vertical_and_tilt(ax: Axes, axle: tuple[float, float], length: float, tilt: float,
+                       radius: float) -> None:
+    ax.plot([axle[0], axle[0]], [axle[1], axle[1] + length], color="0.5", lw=0.8, ls="--")
+    _torque(ax, "theta_p", axle, radius, clockwise=tilt > 0, text=r"$\theta_p$",
+            start_deg=90.0, sweep_deg=math.degrees(abs(tilt)), kind="coord", color=_COORD)
+
+
+def _finish(ax: Axes, title: str) -> None:
+    """Equal scale, limits that hold every arrow and label (autoscaling ignores them)."""
+    ax.set_aspect("equal")
+    ax.autoscale_view()
+    (x0, x1), (y0, y1) = ax.get_xlim(), ax.get_ylim()
+    xs, ys = [x0, x1], [y0, y1]
+    for t in ax.texts:
+        points = [t.get_position()]
+        if hasattr(t, "xyann"):
+            points += [t.xy, t.xyann]  # type: ignore[attr-defined]
+        xs += [q[0] for q in points]
+        ys += [q[1] for q in points]
+    pad = 0.08 * max(max(xs) - min(xs), max(ys) - min(ys))
+    ax.set_xlim(min(xs) - pad, max(xs) + pad)
+    ax.set_ylim(min(ys) - pad, max(ys) + pad)
+    ax.set_axis_off()
+    ax.set_title(title, fontsize=10)
+
+
+def robot_sketch(params: TwoWheeledPendulumParams | None = None,
+                 tilt_deg: float = DEFAULT_TILT_DEG) -> Figure:
+    """Side view of the robot with its coordinates ``x``, ``theta_p``, ``theta_r``, the
+    wheel radius ``R`` and the distance ``l`` to the chassis's centre of mass, to scale."""
+    p = params or TwoWheeledPendulumParams()
+    tilt = math.radians(tilt_deg)
+    fig, ax = plt.subplots(figsize=(6.0, 4.6), layout="constrained")
+    x0 = 2.2 * p.R
+    axle = (x0, p.R)
+    ax.plot([-0.5 * p.R, x0 + 3.0 * p.R], [0, 0], color="0.2", lw=1.5)
+    for k in range(12):  # hatching under the ground line
+        u = -0.5 * p.R + k * 0.3 * p.R
+        ax.plot([u, u - 0.15 * p.R], [0, -0.15 * p.R], color="0.5", lw=0.6)
+    _chassis(ax, p, axle, tilt)
+    ax.add_patch(Circle(axle, p.R, facecolor="#f2f2f2", edgecolor="0.2", lw=1.5, gid="wheel"))
+    ax.plot(*axle, "o", color="0.2", ms=4)
+    # wheel radius R
+    ax.plot([axle[0], axle[0] - p.R * math.cos(math.radians(30))],
+            [axle[1], axle[1] - p.R * math.sin(math.radians(30))], color=_COORD, lw=1)
+    _label(ax, "R", (axle[0] - 0.55 * p.R, axle[1] - 0.12 * p.R), "$R$", _COORD)
+    # centre of mass at distance l along the chassis's axis
+    g = _com(p, axle, tilt)
+    ax.plot(*g, marker="o", ms=9, mfc="white", mec="k", gid="com")
+    ax.plot(*g, marker="+", ms=9, color="k")
+    n = (math.cos(tilt), -math.sin(tilt))  # across the chassis, to the right
+    off = 0.22 * p.L
+    ax.plot([axle[0] + off * n[0], g[0] + off * n[0]], [axle[1] + off * n[1], g[1] + off * n[1]],
+            color=_COORD, lw=1, marker="|")
+    mid = ((axle[0] + g[0]) / 2 + 1.9 * off * n[0], (axle[1] + g[1]) / 2 + 1.9 * off * n[1])
+    _label(ax, "l", mid, "$l$", _COORD)
+    _label(ax, "com", (g[0] + 0.9 * off, g[1] + 0.35 * off), "$(x_g, y_g)$", "k", ha="left", fontsize=10)
+    _vertical_and_tilt(ax, axle, 1.15 * p.H, tilt, radius=0.75 * p.H)
+    # the wheel angle, clockwise
+    _torque(ax, "theta_r", axle, 0.6 * p.R, clockwise=True, text=r"$\theta_r$", start_deg=-10.0,
+            sweep_deg=100.0, kind="coord", color=_COORD)
+    # displacement x of the axle, measured from an origin on the ground
+    y_x = -0.55 * p.R
+    ax.plot([0, 0], [y_x - 0.15 * p.R, 0.2 * p.R], color=_COORD, lw=0.8)
+    _force(ax, "x", (0.0, y_x), (x0, 0.0), "$x$", label_at=(x0 / 2, y_x - 0.3 * p.R), kind="coord",
+           color=_COORD)
+    # the axes' positive directions
+    o = (x0 + 2.0 * p.R, 0.35 * p.R)
+    _force(ax, "+x", o, (0.8 * p.R, 0.0), "$+x$", kind="coord", color="0.35")
+    _force(ax, "+y", o, (0.0, 0.8 * p.R), "$+y$", kind="coord", color="0.35")
+    _finish(ax, f"Side view, to scale (tilt drawn at {tilt_deg:g}°; positive angles clockwise)")
+    return fig
+
+
+def wheel_fbd(params: TwoWheeledPendulumParams | None = None) -> Figure:
+    """Free-body diagram of the right wheel (the thesis's Fig. 16): the chassis's
+    reactions ``-H_D``, ``-P_D`` at the axle, the weight ``m_r g``, the ground's normal
+    force ``N_D`` and friction ``H_fD`` at the contact point, the motor torque ``C_D``."""
+    p = params or TwoWheeledPendulumParams()
+    fig, ax = plt.subplots(figsize=(5.0, 4.6), layout="constrained")
+    c = (0.0, 0.0)
+    ax.add_patch(Circle(c, p.R, facecolor="#f2f2f2", edgecolor="0.2", lw=1.5, gid="wheel"))
+    ax.plot(*c, "o", color="0.2", ms=4)
+    ax.plot([-1.6 * p.R, 1.6 * p.R], [-p.R, -p.R], color="0.6", lw=1, ls=":")
+    f = 1.1 * p.R  # drawn length of a force
+    _force(ax, "H_D", c, (-f, 0.0), "$H_D$")                       # the chassis pulls the wheel back
+    _force(ax, "P_D", (0.12 * p.R, 0.0), (0.0, -f), "$P_D$",
+           label_at=(0.38 * p.R, -0.85 * f))                       # and presses it down
+    _force(ax, "m_r g", (-0.35 * p.R, 0.0), (0.0, -0.6 * f), "$m_r g$",
+           label_at=(-0.62 * p.R, -0.44 * f))
+    contact = (0.0, -p.R)
+    _force(ax, "H_fD", contact, (f, 0.0), "$H_{fD}$")              # the ground pushes it forward
+    _force(ax, "N_D", (0.0, -p.R - 0.8 * f), (0.0, 0.8 * f), "$N_D$",
+           label_at=(-0.3 * p.R, -p.R - 0.72 * f))
+    _torque(ax, "C_D", c, 0.55 * p.R, clockwise=True, text="$C_D$", start_deg=150.0, sweep_deg=110.0)
+    _torque(ax, "theta_r", c, 1.35 * p.R, clockwise=True, text=r"$\theta_r$", start_deg=60.0,
+            sweep_deg=50.0, kind="coord", color=_COORD)
+    _label(ax, "R", (0.62 * p.R, 0.22 * p.R), "$R$", _COORD)
+    ax.plot([0, p.R * math.cos(math.radians(-20))], [0, p.R * math.sin(math.radians(-20))],
+            color=_COORD, lw=0.8)
+    _finish(ax, "Wheel: forces on it, positive x right, torques clockwise")
+    return fig
+
+
+def chassis_fbd(params: TwoWheeledPendulumParams | None = None,
+                tilt_deg: float = DEFAULT_TILT_DEG) -> Figure:
+    """Free-body diagram of the chassis (the thesis's Fig. 17): the axles' forces
+    ``H_D + H_E`` (right) and ``P_D + P_E`` (up) at the axle, the weight ``m_p g`` at the
+    centre of mass, and the motors' reaction torque ``C_D + C_E`` (counter-clockwise)."""
+    p = params or TwoWheeledPendulumParams()
+    tilt = math.radians(tilt_deg)
+    fig, ax = plt.subplots(figsize=(5.2, 5.0), layout="constrained")
+    axle = (0.0, 0.0)
+    _chassis(ax, p, axle, tilt)
+    ax.plot(*axle, "o", color="0.2", ms=5)
+    g = _com(p, axle, tilt)
+    ax.plot(*g, marker="o", ms=9, mfc="white", mec="k", gid="com")
+    ax.plot(*g, marker="+", ms=9, color="k")
+    f = 0.46 * p.H
+    _force(ax, "H", axle, (f, 0.0), "$H_D + H_E$", label_at=(1.2 * f, -0.12 * f))
+    _force(ax, "P", (0.0, -f), (0.0, f), "$P_D + P_E$", label_at=(0.0, -1.15 * f))
+    _force(ax, "m_p g", g, (0.0, -0.8 * f), "$m_p g$", label_at=(g[0] + 0.4 * f, g[1] - 0.4 * f))
+    _torque(ax, "C", axle, 0.35 * p.H, clockwise=False, text="$C_D + C_E$", start_deg=200.0,
+            sweep_deg=90.0)
+    _vertical_and_tilt(ax, axle, 1.1 * p.H, tilt, radius=0.8 * p.H)
+    _label(ax, "l", (g[0] - 0.25 * f, g[1] - 0.15 * f), "$l$", _COORD)
+    _finish(ax, "Chassis: forces on it, positive x right, y up, torques clockwise")
+    return fig
