@@ -31,6 +31,10 @@ Symbols: ``K`` is the torque per volt of Eq. (3). The report's Section 3.2 calls
 the same constant ``K_m``, while its Eq. (8) uses ``K_m`` for the static gain
 (angle per volt, ``K / (m g L)``); here ``K`` is the torque constant and
 ``K_m`` the static gain, always.
+
+:func:`check_step` compares one step of a derivation that a student types in chapter 9's
+visible SymPy cells with the same step here. This module is over 500 lines because it holds the
+whole derivation, the report's equations as printed and that step checker, which belong together.
 """
 
 from __future__ import annotations
@@ -49,6 +53,8 @@ from coursekit.params import PropellerPendulumParams, validate_positive
 __all__ = [
     "LinearModel",
     "PUBLISHED",
+    "StepCheck",
+    "check_step",
     "equation_of_motion",
     "equilibrium_voltage",
     "linear_model",
@@ -498,3 +504,54 @@ _LATEX_ORDER = (
     (r"\dot{\theta} c", r"c \dot{\theta}"),
     (r"L g m", r"m g L"),
 )
+
+
+# --------------------------------------------------------------------------------------
+# checking a derivation step typed in a notebook
+# --------------------------------------------------------------------------------------
+@dataclass(frozen=True)
+class StepCheck:
+    """Whether a step typed in a notebook agrees with the package's; its repr is one line."""
+
+    step: str
+    agrees: bool
+    against: str
+
+    def __bool__(self) -> bool:
+        return self.agrees
+
+    def __repr__(self) -> str:
+        return f"{self.step}: {'agrees with' if self.agrees else 'DOES NOT agree with'} {self.against}"
+
+
+def _residual(eq: sp.Eq) -> sp.Expr:
+    return eq.lhs - eq.rhs if isinstance(eq, sp.Eq) else sp.sympify(eq)
+
+
+def check_step(step: str, derived: object) -> StepCheck:
+    """Compare a step of chapter 9's derivation with this module's, exactly (``simplify(a - b) == 0``).
+
+    ``step`` is the report's label: ``"Eqs. (2)-(4)"`` (the torques ``(T_g, T_v, tau)``, gravity's
+    before linearizing), ``"Eq. (5)"`` (the nonlinear balance, an ``Eq``), ``"Eq. (5) linear"``
+    (the balance with Eq. (2) substituted), ``"Eq. (7)"`` (``Theta(s)/V(s)``) or ``"Eq. (8)"``
+    (the dict ``{J, c, K_m}`` solved from the coefficient match). An equation may be written
+    with its sides swapped. The student's symbols must carry this module's names and assumptions.
+    """
+    if step == "Eqs. (2)-(4)":
+        ref: object = (gravity_torque(), thrust_torque(), friction_torque())
+        ok = isinstance(derived, tuple) and len(derived) == 3 and all(_same(a, b) for a, b in zip(derived, ref))
+        return StepCheck(step, ok, "gravity_torque(), thrust_torque(), friction_torque()")
+    if step in ("Eq. (5)", "Eq. (5) linear"):
+        ref_eq = equation_of_motion() if step == "Eq. (5)" else linearize(0).subs({dtheta: theta, dV: V}).doit()
+        r, d = _residual(ref_eq), _residual(derived)  # type: ignore[arg-type]
+        ok = _same(r, d) or _same(r, -d)
+        return StepCheck(step, ok, "equation_of_motion()" if step == "Eq. (5)" else "linearize(0)")
+    if step == "Eq. (7)":
+        return StepCheck(step, _same(transfer_function(0), derived), "transfer_function()")  # type: ignore[arg-type]
+    if step == "Eq. (8)":
+        ref_match = standard_form_matching()
+        ok = isinstance(derived, dict) and set(derived) == set(ref_match) and all(
+            _same(derived[k], v) for k, v in ref_match.items())
+        return StepCheck(step, ok, "standard_form_matching()")
+    raise ValueError(f"step must be one of 'Eqs. (2)-(4)', 'Eq. (5)', 'Eq. (5) linear', 'Eq. (7)', "
+                     f"'Eq. (8)', got {step!r}")
