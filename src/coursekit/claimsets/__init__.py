@@ -17,6 +17,8 @@ from coursekit.claimsets import (
     firmware_build,
     parameters,
     pid_theory,
+    plausibility_propeller,
+    plausibility_robot,
     propeller_model,
     propeller_results,
     propeller_tuning,
@@ -27,8 +29,8 @@ from coursekit.claimsets import (
 )
 
 #: The chapters' claim modules, in book order.
-MODULES = (parameters, twip_model, pid_theory, rootlocus_design, rootlocus_results, discrete_pid,
-           discrete_loop, closing_loops, twin, balancing, firmware_build, propeller_model, propeller_tuning, propeller_results)
+MODULES = (parameters, plausibility_robot, twip_model, pid_theory, rootlocus_design, rootlocus_results, discrete_pid,
+           discrete_loop, closing_loops, twin, balancing, firmware_build, plausibility_propeller, propeller_model, propeller_tuning, propeller_results)
 
 
 def all_claims() -> list[Claim]:
