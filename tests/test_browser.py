@@ -13,10 +13,11 @@ the test loads the page from a local HTTP server and fails if
 * an internal link points to a file missing from the build, or to an anchor
   (``#id``) missing from its target page;
 * the page weighs too much: every byte it loads, shared assets included (theme,
-  MathJax, plotly.js, fonts), over 5 MB, either as transferred (the test server
-  compresses text like a static web host) or as decoded on disk; the explorer page
+  MathJax, the explorer's module, fonts), over 5 MB, either as transferred (the test
+  server compresses text like a static web host) or as decoded on disk; the explorer page
   (``notebooks/05_root_locus_design.html``) over 3 MB transferred, or over 3 MB of its
-  own (its HTML and the files outside ``_static/`` it loads).
+  own (its HTML and the files outside ``_static/`` it loads), or without the explorer's
+  module (``_static/coursekit-explorer.js``, shipped once per site).
 
 Each page's weight is recorded, and ``tests/conftest.py`` prints the table at the end
 of the run.
@@ -71,6 +72,7 @@ PAGE_BUDGET_BYTES = 5_000_000
 EXPLORER_PAGE = "notebooks/05_root_locus_design.html"
 EXPLORER_BUDGET_BYTES = 3_000_000
 EXPLORER_OWN_BUDGET_BYTES = 3_000_000
+EXPLORER_MODULE = "_static/coursekit-explorer.js"
 #: Where the site's shared assets live (loaded by every page, cached by the browser).
 SHARED_PREFIXES = ("_static/", "searchindex.js")
 
@@ -250,6 +252,9 @@ def _check_weight(report: PageReport) -> None:
         if w["own_decoded"] > EXPLORER_OWN_BUDGET_BYTES:
             report.add("weight", f"the explorer page's own files are {mb(w['own_decoded'])}, over "
                                  f"{mb(EXPLORER_OWN_BUDGET_BYTES)}")
+        if EXPLORER_MODULE not in report.resources:
+            report.add("weight", f"the explorer page did not load {EXPLORER_MODULE} "
+                                 f"({mb(w['transferred'])} transferred in {w['requests']} requests)")
 
 
 _MATH_JS = r"""

@@ -10,7 +10,8 @@ knows about it (the last test checks that), yet
 (b) :func:`~coursekit.design.explorer.default_ranges`, ``state_for`` and ``update``
     run on them, and the closed-loop poles are the roots of the characteristic
     polynomial written out by hand below;
-(c) the static explorer's figure builds, and its frames are direct updates;
+(c) the browser explorer offers its models (one plant dict each), its Python reference is a
+    direct update, and the live widget switches between them;
 (d) the sampled-data loop (:func:`coursekit.sim.loops.sampled_data_loop`) with the
     explorer's PID at the plant's default sample time settles at the closed loop's
     DC gain, and at a long sample time its instability is detected;
@@ -46,7 +47,7 @@ from coursekit.design.pid import PID, pid_coefficients
 from coursekit.numerics import siso_polynomials
 from coursekit.plants import ExplorerPreset, LinearModel, Plant, Signal, get_plant, register, unregister
 from coursekit.sim.loops import sampled_data_loop
-from coursekit.views import explorer_static
+from coursekit.views import explorer_web, explorer_widget
 
 #: Names only this file uses: the last test checks that no file under src/ mentions them.
 KEY = "cart-pendulum-testbench"
@@ -209,51 +210,32 @@ def test_closed_loop_poles_are_the_roots_written_by_hand(plant, version):
     assert not weak.io_stable and any("unstable" in f for f in weak.flags)
 
 
-# ------------------------------------------------------------------ (c) the static explorer
+# ------------------------------------------------------------------ (c) the browser explorer
 
 
-def test_static_explorer_frames_are_direct_updates(plant):
+def test_browser_explorer_offers_it_and_its_numbers_are_direct_updates(plant):
     model = plant.linear("damped")
-    se = explorer_static.static_explorer(model, "gain")
-    assert se.div_id == "explorer-test-bench-cart-pendulum-damped-gain"
-    fig = explorer_static.static_explorer_figure(model, "gain")
-    assert len(fig.frames) == len(se.values) > 2
-    varying = ("closed-loop poles", "step response")
-    assert [f.name for f in fig.frames] == [f"gain={v:.6g}" for v in se.values]
-    for i, frame in enumerate(fig.frames):
-        state = explorer.update(model.tf, **se.update_kwargs(i))
-        assert list(frame.traces) == [explorer_static.TRACES.index(t) for t in varying]
-        poles, step = frame.data
-        _close(poles.x, state.closed_loop_poles.real)
-        _close(poles.y, state.closed_loop_poles.imag)
-        _close(step.x, state.t)
-        _close(step.y, state.y)
-    html = explorer_static.static_explorer_html(model, "gain")._repr_html_()
-    assert f'id="{se.div_id}"' in html
+    data = explorer_web.plant_data(model)
+    assert data["id"] == f"{KEY}-damped"
+    num, den = siso_polynomials(model.tf)
+    assert data["num"] == [float(c) for c in num] and data["den"] == [float(c) for c in den]
+    assert data["defaults"]["sample_time"] == plant.default_sample_time
+    assert f"{KEY}-undamped" in [p["id"] for p in explorer_web.plants_data()]
+    ref = explorer_web.reference(data, data["defaults"])
+    state = explorer.update(model.tf, **explorer.default_ranges(model).values())
+    poles = np.array([complex(*p) for p in ref["closed_loop_poles"]])
+    assert _same_roots(poles, state.closed_loop_poles)
+    html = explorer_widget.explorer_html(f"{KEY}-damped")
+    assert f'data-plant="{KEY}-damped"' in html
 
 
-def _close(stored: object, direct: np.ndarray) -> None:
-    """A stored (6-digit, float32) trace equals the direct computation; beyond float32 it is NaN."""
-    got = explorer_static.decode_array(stored)
-    want = np.asarray(direct, dtype=float)
-    assert got.shape == want.shape
-    beyond = ~(np.abs(want) <= np.finfo(np.float32).max)
-    scale = float(np.nanmax(np.abs(np.where(beyond, 0.0, want)))) if want.size else 1.0
-    ok = (np.isnan(got) & beyond) | np.isclose(got, want, rtol=6e-6, atol=1e-6 * max(1.0, scale))
-    assert ok.all()
-
-
-def test_live_explorer_toggles_between_its_models(plant):
-    pytest.importorskip("ipywidgets")
-    from coursekit.views import explorer_live
-
-    damped, undamped = plant.linear("damped"), plant.linear("undamped")
-    box = explorer_live.root_locus_explorer(damped)
-    toggle, _reset = box.children[1].children
-    assert toggle.options == (("damped", damped), ("undamped", undamped))
-    toggle.label = "undamped"
-    assert box._coursekit_model() is undamped
-    assert "could not update" not in box._coursekit_message.value
+def test_live_explorer_switches_between_its_models(plant):
+    w = explorer_widget.RootLocusExplorer(f"{KEY}-damped")
+    undamped = explorer_web.plant_data(plant.linear("undamped"))
+    w.reset(f"{KEY}-undamped")
+    assert w.plant_id == f"{KEY}-undamped" and w.plant == undamped
+    assert {k: getattr(w, k) for k in explorer_widget.PARAMS} == {
+        k: undamped["defaults"][k] for k in explorer_widget.PARAMS}
 
 
 # ------------------------------------------------------------------ (d) the sampled-data loop
