@@ -29,13 +29,14 @@ $(STAMP): requirements.lock pyproject.toml
 	$(PY) -m pip install --quiet --no-deps -e .
 	touch $(STAMP)
 
-# The plotly.js bundle the book ships (package.json, pinned in package-lock.json). Without
-# npm the build still works, shipping the plotly Python package's full 4.8 MB bundle.
+# axe-core, the accessibility engine tests/test_accessibility.py injects into every page
+# (package.json, pinned in package-lock.json). Without npm the book builds the same; the
+# accessibility test then skips (it fails under CI).
 $(ASSETS): package.json package-lock.json
 	@if command -v $(NPM) >/dev/null 2>&1; then \
 	  $(NPM) ci --no-audit --no-fund --ignore-scripts --loglevel=error; \
 	else \
-	  echo "npm not found: the book ships plotly's full 4.8 MB bundle (with npm: the 1.2 MB basic one)" >&2; \
+	  echo "npm not found: tests/test_accessibility.py will skip (axe-core is installed by npm)" >&2; \
 	fi
 
 ## book: build the book from executed notebooks, warnings as errors. Notebooks whose

@@ -27,7 +27,7 @@ from typing import Any
 import pytest
 
 from coursekit import sphinx_offline
-from coursekit.views import explorer_live, explorer_web
+from coursekit.views import explorer_web, live
 from coursekit.views import explorer_widget as ew
 
 ROOT = Path(__file__).resolve().parent.parent
@@ -157,21 +157,20 @@ def test_bad_plant_and_names_raise():
 
 
 def test_explorer_is_static_without_a_live_kernel_and_the_widget_with_one(monkeypatch):
-    monkeypatch.setenv(explorer_live.LIVE_ENV, "0")
+    monkeypatch.setenv(live.LIVE_ENV, "0")
     static = ew.explorer(IDS[1], gain=2.0)
     assert isinstance(static, ew.StaticExplorer)
     assert static._repr_html_() == ew.explorer_html(IDS[1], gain=2.0)
     assert IDS[1] in repr(static)
-    monkeypatch.setenv(explorer_live.LIVE_ENV, "1")
-    live = ew.explorer(IDS[1], gain=2.0)
-    assert isinstance(live, ew.RootLocusExplorer) and live.gain == 2.0 and live.plant_id == IDS[1]
-    bundle = live._repr_mimebundle_()
+    monkeypatch.setenv(live.LIVE_ENV, "1")
+    widget = ew.explorer(IDS[1], gain=2.0)
+    assert isinstance(widget, ew.RootLocusExplorer) and widget.gain == 2.0 and widget.plant_id == IDS[1]
+    bundle = widget._repr_mimebundle_()
     data = bundle[0] if isinstance(bundle, tuple) else bundle
     assert "application/vnd.jupyter.widget-view+json" in data
 
 
 def test_live_kernel_guess(monkeypatch):
-    live = explorer_live
     monkeypatch.delenv(live.LIVE_ENV, raising=False)
     monkeypatch.delenv("JPY_SESSION_NAME", raising=False)
     assert not live.live_kernel()                     # a plain Python process

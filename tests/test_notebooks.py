@@ -142,12 +142,12 @@ def test_errata_page_executes_and_is_kept_for_the_build() -> None:
 
 # Stored outputs must hold on any machine: the last bit of a binary float differs between
 # machines' numerical libraries, so no stored text output may carry a base64 float array
-# (plotly's "bdata", a typed array), whether or not nbval compares its cell. The static
+# (a "bdata" typed array, as plotly wrote them), whether or not nbval compares its cell. The
 # explorer cells of chapter 5 are committed without outputs (they are tagged
 # nbval-ignore-output; the book is built from the notebooks nbval executes, and
-# tests/test_interactive.py checks every frame of the built figures against direct updates).
+# tests/test_explorer_web.py checks the explorer's JavaScript against Python).
 _BINARY_FLOATS = (
-    re.compile(r'"bdata"\s*:'),                       # plotly typed arrays
+    re.compile(r'"bdata"\s*:'),                       # typed arrays (plotly's format)
     re.compile(r'"dtype"\s*:\s*"f[48]"'),            # typed-array descriptors
     re.compile(r"[A-Za-z0-9+/]{64,}={0,2}"),          # any long base64 run
 )

@@ -180,7 +180,8 @@ def test_default_ranges_follow_the_preset(plant):
     d = explorer.default_ranges(damped)
     # no starting design in the preset: cintra2021's procedure on this plant
     proc = explorer.thesis_procedure(damped.tf, overshoot_pct=10.0, settling_time=1.0, pi_zero=0.5)
-    assert d.pd_zero.value == round(proc["pd_zero"], 4) and d.gain.value == round(proc["gain"], 4)
+    # exact, not rounded to a slider step (the explorer's typed inputs keep them)
+    assert d.pd_zero.value == proc["pd_zero"] and d.gain.value == proc["gain"]
     assert d.pi_zero.value == 0.5 and d.t_final == 6.0 and d.model is damped
     assert (d.settling_time.min, d.settling_time.max, d.settling_time.step) == (0.2, 3.0, 0.05)
     # each range contains the degenerate positions

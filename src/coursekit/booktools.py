@@ -23,7 +23,7 @@ build), each ``.ipynb`` replaced by its executed copy. Text notebooks stay ``.md
 their executed copies go into a jupyter-cache made for this build, from which
 MyST-NB's ``cache`` mode takes their outputs. The staged ``_config.yml`` differs from
 the repository's only in its execution settings (the staged ``.ipynb`` files are
-excluded from execution); ``node_modules/`` (the plotly.js bundle) is linked in. Then,
+excluded from execution); Then,
 in this process, ``jupyter-book build <stage> -n -W --keep-going --all --path-output
 <output>``: the HTML lands in ``<output>/_build/html``, and every warning, a cell's
 stderr output included, is an error. Last, :func:`ship_wheel` builds the ``coursekit``
@@ -383,14 +383,8 @@ def stage(root: Path, stage_dir: Path, cache_dir: Path) -> Path:
         execute["cache"] = str(cache_dir)
     else:
         execute["execute_notebooks"] = "off"
-    # coursekit.sphinx_offline looks for plotly.js under the book's root (the stage)
-    sphinx_config = staged.setdefault("sphinx", {}).setdefault("config", {})
-    if sphinx_config.get("coursekit_plotly_js"):
-        sphinx_config["coursekit_plotly_js"] = str(root / sphinx_config["coursekit_plotly_js"])
-    if (root / "node_modules").is_dir():
-        (stage_dir / "node_modules").symlink_to(root / "node_modules", target_is_directory=True)
     header = (f"# Staged by coursekit.booktools from {root / '_config.yml'}: only the execution\n"
-              "# settings and the plotly.js path differ. Do not edit: it is rewritten every build.\n")
+              "# settings differ. Do not edit: it is rewritten every build.\n")
     (stage_dir / "_config.yml").write_text(header + yaml.safe_dump(staged, sort_keys=False),
                                            encoding="utf-8")
     return stage_dir

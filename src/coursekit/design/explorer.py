@@ -1,7 +1,7 @@
 """The root-locus explorer's pure function, and where it starts on each plant.
 
-The explorers (:mod:`coursekit.views.explorer_live` live in JupyterLab,
-:mod:`coursekit.views.explorer_static` precomputed for the static book) let a reader
+The root-locus explorer (:mod:`coursekit.views.explorer_web`: one browser module, the same
+in the static book and as a JupyterLab widget; this function is its Python reference) lets a reader
 place the two zeros and the gain of cintra2021's PID (Section 5.3, Eq. (84)),
 
 .. math::
@@ -198,8 +198,9 @@ def default_ranges(model: LinearModel) -> ExplorerDefaults:
     teles2019's reported response on the propeller) or, when it gives none, the
     design the thesis's procedure gives on ``model`` (:func:`thesis_procedure`): PD
     zero from the angle condition at the design pole, the preset's PI zero, and the
-    gain from the magnitude condition. Each range contains the degenerate positions
-    (a zero at the origin or on a plant pole).
+    gain from the magnitude condition, unrounded (the explorer's typed inputs keep
+    them exact; a slider's step never moves them). Each range contains the degenerate
+    positions (a zero at the origin or on a plant pole).
     """
     return _default_ranges(_explorer_model(model))
 
@@ -220,12 +221,12 @@ def _default_ranges(model: LinearModel) -> ExplorerDefaults:
     k0 = abs(start["gain"])
     return ExplorerDefaults(
         model=model,
-        pd_zero=SliderRange(-reach, reach, 0.01, round(start["pd_zero"], 4),
+        pd_zero=SliderRange(-reach, reach, 0.01, start["pd_zero"],
                             "PD zero z_PD (zero at s = -z_PD)"),
         pi_zero=SliderRange(-2.0, max(2.0, float(math.ceil(2.0 * start["pi_zero"]))), 0.01,
-                            round(start["pi_zero"], 4), "PI zero z_PI (zero at s = -z_PI)"),
+                            start["pi_zero"], "PI zero z_PI (zero at s = -z_PI)"),
         gain=SliderRange(0.0, _nice_ceiling(4.0 * k0), _nice_ceiling(4.0 * k0) / 1000.0,
-                         round(start["gain"], 4), "loop gain K (= K_d)"),
+                         start["gain"], "loop gain K (= K_d)"),
         overshoot_pct=SliderRange(os_rng[0], os_rng[1], os_rng[2], start["overshoot_pct"],
                                   "maximum overshoot (%)"),
         settling_time=SliderRange(ts_rng[0], ts_rng[1], ts_rng[2], start["settling_time"],

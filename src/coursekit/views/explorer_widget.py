@@ -23,7 +23,7 @@ move needs in the browser. It runs in two hosts:
   :mod:`coursekit.sphinx_offline` copies it there once per site).
 
 :func:`explorer` picks the host: the widget when a live kernel runs
-(:func:`coursekit.views.explorer_live.live_kernel`, forced by the environment
+(:func:`coursekit.views.live.live_kernel`, forced by the environment
 variable ``COURSEKIT_LIVE_WIDGETS``), otherwise a :class:`StaticExplorer` whose
 ``_repr_html_`` is the static embed. So the same notebook cell shows the same explorer
 in the book and in JupyterLab.
@@ -41,7 +41,7 @@ import traitlets
 
 from coursekit import validators
 from coursekit.views import explorer_web
-from coursekit.views.explorer_live import live_kernel
+from coursekit.views.live import live_kernel
 
 __all__ = ["ESM_PATH", "PARAMS", "STATIC_URL", "RootLocusExplorer", "StaticExplorer", "check_param",
            "explorer", "explorer_html", "start_values"]

@@ -16,7 +16,7 @@ escapes a callback. Importing this module runs nothing; building the widget runs
 the twin once (a few tens of milliseconds for the default 5 s).
 
 :func:`live_twin_explorer` builds it only in a live kernel (see
-:func:`coursekit.views.explorer_live.live_kernel`); in the rendered book it prints
+:func:`coursekit.views.live.live_kernel`); in the rendered book it prints
 a note instead.
 """
 
@@ -33,7 +33,7 @@ from coursekit import validators
 from coursekit.sim.firmware import FirmwareOptions
 from coursekit.sim.twin import MICROSTEPS, Hardware, Push, Scenario, TwinRun, run
 from coursekit.sources import cintra2021 as src
-from coursekit.views.explorer_live import live_kernel
+from coursekit.views.live import live_kernel
 from coursekit.views.figures.twin import run_figure, verdict
 
 __all__ = ["DEFAULT_STATE", "NOTE", "describe", "evaluate", "live_twin_explorer", "rerun", "twin_explorer"]
