@@ -9,8 +9,8 @@ Counted from the stored notebooks (sources and their stored outputs), not from a
   roles' targets left out);
 * figures: image outputs stored in code cells (PNG/SVG/JPEG), plus ``{glue:figure}``
   directives, plus inline ``<svg`` or ``<img`` in stored HTML outputs;
-* drawings: code cells calling a diagram or sketch function (``*_fbd(``,
-  ``*_sketch(``, ``*_diagram(``);
+* drawings: code cells that use the package's drawings (``views.figures.block_diagrams``,
+  ``mechanics_robot``, ``mechanics_propeller``) and store an image;
 * explorers: code cells that show an explorer (a call whose name contains
   ``explorer`` or ``animation``);
 * exercises: ``:::{exercise}`` blocks; coding exercises: distinct ``check_answer("...")``
@@ -33,7 +33,21 @@ CLAIM_ID = re.compile(r"`(?:twip|prop)\.[a-z0-9_.*]+`")
 FENCE = re.compile(r"```.*?```", re.S)
 ROLE = re.compile(r"\{[a-z:-]+\}`[^`]*`")
 WORD = re.compile(r"[A-Za-zÀ-ÿ][A-Za-zÀ-ÿ'’-]*|\d+(?:\.\d+)?")
-DRAWING = re.compile(r"\w*(?:_fbd|_sketch|_diagram)\(")
+DRAWING_MODULES = r"(?:block_diagrams|mechanics_robot|mechanics_propeller)"
+FROM_IMPORT = re.compile(r"from coursekit\.views\.figures\." + DRAWING_MODULES + r" import (?:\(([^)]*)\)|([^\n]+))")
+MODULE_ALIAS = re.compile(r"(?:from coursekit\.views\.figures import |import coursekit\.views\.figures\.)"
+                          + DRAWING_MODULES + r"(?: as (\w+))?")
+
+
+def _drawing_pattern(sources: list[str]) -> re.Pattern[str] | None:
+    """Calls of what a notebook imports from the package's drawing modules."""
+    text = "\n".join(sources)
+    names = {n.strip().split(" as ")[-1] for m in FROM_IMPORT.finditer(text)
+             for n in (m.group(1) or m.group(2)).split(",")}
+    names.discard("")
+    alts = [rf"\b{re.escape(n)}\(" for n in sorted(names)]
+    alts += [rf"\b{re.escape(m.group(1))}\.\w+\(" for m in MODULE_ALIAS.finditer(text) if m.group(1)]
+    return re.compile("|".join(alts)) if alts else None
 EXPLORER = re.compile(r"\b\w*(?:explorer|animation)\w*\(")
 SYMPY = re.compile(r"\bsp\.|\bsympy\.|from sympy|import sympy")
 CHECK = re.compile(r"check_answer\(\s*[\"']([^\"']+)[\"']")
@@ -53,6 +67,7 @@ def _prose_words(md: str) -> int:
 def notebook_counts(nb: dict) -> dict[str, int]:
     c = dict.fromkeys(KEYS, 0)
     checks: set[str] = set()
+    drawing = _drawing_pattern(["".join(x["source"]) for x in nb["cells"] if x["cell_type"] == "code"])
     for cell in nb["cells"]:
         src = "".join(cell["source"])
         if cell["cell_type"] == "markdown":
@@ -65,7 +80,9 @@ def notebook_counts(nb: dict) -> dict[str, int]:
         if cell["cell_type"] != "code":
             continue
         code = "\n".join(ln for ln in src.splitlines() if not ln.lstrip().startswith("#"))
-        c["drawings"] += bool(DRAWING.search(code))
+        images = [o for o in cell.get("outputs", []) if any(
+            k in o.get("data", {}) for k in ("image/png", "image/svg+xml", "image/jpeg"))]
+        c["drawings"] += bool(drawing and drawing.search(code)) and bool(images)
         c["explorers"] += bool(EXPLORER.search(code))
         c["sympy_cells"] += bool(SYMPY.search(code))
         checks.update(CHECK.findall(code))

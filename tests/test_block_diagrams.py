@@ -41,6 +41,24 @@ EXPECTED = {
         {"$-K$", "ZOH", r"$\dot x = A x + B u$", "Kalman filter", "$u[k]$", "$u(t)$", "$y$", r"$\hat x[k]$"},
         {"gain->ZOH", "ZOH->robot", "robot->estimator", "u branch->estimator", "estimator->gain"},
     ),
+    "propeller": (
+        bd.propeller_loop,
+        {"$C(s)$", "$G(s)$", "$R(s)$", "$E(s)$", "$V(s)$", r"$\Theta(s)$", "reference", "error", "motor voltage",
+         "arm angle", "measured angle"},
+        {"reference->error", "error->C", "C->G", "G->arm angle", "branch->error"},
+    ),
+    "propeller state feedback": (
+        bd.propeller_state_feedback_loop,
+        {"$K$", r"$\bar N$", "$C$", r"$\dot x = A x + B u$", "$r$", "$V$", "$x$", r"$\theta$", "$Kx$",
+         r"$x = (\theta, \dot\theta)$", "motor voltage", "measured state", "arm angle"},
+        {"reference->reference gain", "reference gain->sum", "sum->plant", "plant->C", "C->output",
+         "state branch->gain", "gain->sum"},
+    ),
+    "linearized plant": (
+        bd.linearized_plant,
+        {r"$\dot\theta_r(t)$", r"$\theta_p(t)$", r"$s\Theta_r(s)$", r"$\Theta_p(s)$", "wheel speed", "tilt"},
+        {"wheel speed->nonlinear", "nonlinear->tilt", "wheel speed (s)->G", "G->tilt (s)"},
+    ),
 }
 
 
@@ -115,7 +133,7 @@ def test_diagram_connections_run_from_source_edge_into_target(name):
 
 
 def test_feedback_enters_the_junction_with_a_minus_sign():
-    for make in (bd.continuous_loop, lambda: bd.sampled_loop(None)):
+    for make in (bd.continuous_loop, lambda: bd.sampled_loop(None), bd.propeller_loop):
         fig = make()
         (ax,) = fig.axes
         signs = {t.get_gid(): t.get_text() for t in ax.texts if (t.get_gid() or "").startswith("sign:")}
@@ -148,3 +166,63 @@ def test_the_direction_check_can_fail():
     assert conn.get_gid() == "a->b"
     assert not _on_edge(conn.xy, elements["b"])
     assert _on_edge(conn.xy, elements["a"])
+
+
+def _block_texts(fig) -> dict[str, str]:
+    (ax,) = fig.axes
+    return {t.get_gid()[len("text:"):]: t.get_text() for t in ax.texts if (t.get_gid() or "").startswith("text:")}
+
+
+def test_propeller_loop_relabels_the_robot_loop_without_robot_symbols():
+    """Same blocks and connections as chapter 4's loop, the propeller's signals (notation page)."""
+    robot, prop = bd.continuous_loop(), bd.propeller_loop()
+    assert _block_texts(robot) == _block_texts(prop) == {"C": "$C(s)$", "G": "$G(s)$"}
+    drawn = set(bd.texts(prop))
+    assert not drawn & {r"$s\Theta_r(s)$", r"$\Theta_p(s)$", "wheel speed", "tilt", "robot, Eq. (64)"}
+    assert any("K/J" in t and "mgL/J" in t for t in drawn), "the plant's caption is not G(s) of the notation page"
+    # the voltage runs from the controller to the plant, the angle leaves the plant
+    conns = {a.get_gid(): a for a in bd.connections(prop)}
+    assert conns["C->G"].xy[0] > conns["C->G"].xyann[0]
+    assert conns["G->arm angle"].xy[0] > conns["G->arm angle"].xyann[0]
+
+
+def test_propeller_state_feedback_subtracts_Kx_and_drops_hold_and_estimator():
+    fig = bd.propeller_state_feedback_loop()
+    (ax,) = fig.axes
+    signs = {t.get_gid(): t.get_text() for t in ax.texts if (t.get_gid() or "").startswith("sign:")}
+    assert signs == {"sign:sum:left": "+", "sign:sum:bottom": "\u2212"}
+    blocks = {p.get_gid() for p in ax.patches if (p.get_gid() or "").startswith("block:")}
+    assert blocks == {"block:reference gain", "block:plant", "block:gain", "block:C"}
+    conns = {a.get_gid(): a for a in bd.connections(fig)}
+    fb = conns["gain->sum"]
+    assert fb.xyann[1] < fb.xy[1], "Kx does not enter the junction from below"
+    # the state is fed back from the right of the plant, leftwards into the gain
+    into_gain = conns["state branch->gain"]
+    assert into_gain.xy[0] < into_gain.xyann[0]
+
+
+def test_state_feedback_loop_refuses_a_mixed_layout():
+    with pytest.raises(ValueError, match="reference"):
+        bd.state_feedback_loop(hold=None, estimator=None)
+    with pytest.raises(ValueError, match="hold"):
+        bd.state_feedback_loop(reference=("$r$", r"$\bar N$"))
+    with pytest.raises(ValueError, match="hold"):
+        bd.state_feedback_loop(hold=None)
+
+
+def test_linearized_plant_names_the_small_angle_rules_between_the_two_models():
+    fig = bd.linearized_plant()
+    (ax,) = fig.axes
+    steps = {t.get_gid(): t for t in ax.texts if (t.get_gid() or "").startswith("step:")}
+    rules = steps["step:linearize"].get_text()
+    for rule in (r"\sin\theta_p \approx \theta_p", r"\cos\theta_p \approx 1", r"\dot\theta_p^2 \approx 0",
+                 "Eqs. (45)$-$(47)"):
+        assert rule in rules, rule
+    assert "Eq. (59)" in steps["step:laplace"].get_text()
+    # the derivation arrow runs down, from the nonlinear block's bottom edge to G's top edge
+    step = steps["step:arrow"]
+    elements = _elements(fig)
+    assert _on_edge(step.xyann, elements["nonlinear"]) and _on_edge(step.xy, elements["G"])
+    assert step.xy[1] < step.xyann[1]
+    g_text = _block_texts(fig)["G"]
+    assert r"(\mathbb{A} + \mathbb{E})" in g_text and r"-(\mathbb{C} + \mathbb{D})" in g_text

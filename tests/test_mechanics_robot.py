@@ -138,3 +138,42 @@ def test_the_convention_check_can_fail():
     ann.centre = (0.0, 1.0)
     assert _turn(ann) == "ccw"
     plt.close(fig)
+
+
+def test_small_angle_sketch_draws_the_rules_where_they_enter():
+    p = TwoWheeledPendulumParams()
+    tilt = math.radians(25.0)
+    fig = mr.small_angle_sketch(tilt_deg=25.0)
+    try:
+        arrows, labels = _arrows(fig), _labels(fig)
+        assert labels["l sin"] == r"$l\sin\theta_p \approx l\,\theta_p$"
+        assert labels["l cos"] == r"$l\cos\theta_p \approx l$"
+        assert labels["m_p g"] == "$m_p g$" and labels["theta_p"] == r"$\theta_p$" and labels["l"] == "$l$"
+        # the horizontal offset runs right from the vertical through the axle to the centre of mass,
+        # the height runs up, the weight down, and the tilt is clockwise
+        off, height, weight = arrows["coord:l sin"], arrows["coord:l cos"], arrows["force:m_p g"]
+        assert _sense(_direction(off)) == "+x" and _sense(_direction(height)) == "+y"
+        assert _sense(_direction(weight)) == "-y"
+        assert _turn(arrows["coord:theta_p"]) == "cw"
+        com = (p.l * math.sin(tilt), p.l * math.cos(tilt))
+        assert off.xy == pytest.approx(com) and off.xyann[0] == pytest.approx(0.0)
+        assert _direction(height)[1] == pytest.approx(p.l * math.cos(tilt))
+        assert weight.xyann == pytest.approx(com)
+        note = [t.get_text() for t in fig.axes[0].texts if t.get_gid() == "note:gravity"][0]
+        assert r"\approx \mathbb{B}\,\theta_p" in note and "Eq. (51)" in note and r"\dot\theta_p^2 \approx 0" in note
+        # the error panel: each rule's relative error, growing with the tilt, the thesis's range marked
+        err = {ln.get_gid(): ln for ln in fig.axes[1].lines}
+        deg, sin_err = err["error:sin"].get_data()
+        at10 = sin_err[list(deg).index(10.0)]
+        assert at10 == pytest.approx(100 * (math.radians(10) / math.sin(math.radians(10)) - 1), rel=1e-9)
+        assert all(b > a for a, b in zip(sin_err, sin_err[1:]))
+        assert err["range"].get_xdata()[0] == pytest.approx(10.0)
+    finally:
+        plt.close(fig)
+
+
+def test_small_angle_sketch_refuses_bad_angles():
+    with pytest.raises(ValueError, match="tilt_deg"):
+        mr.small_angle_sketch(tilt_deg=0.0)
+    with pytest.raises(ValueError, match="source_range_deg"):
+        mr.small_angle_sketch(source_range_deg=95.0)

@@ -125,3 +125,60 @@ def test_disagreeing_audit_opens_and_errata_is_not_collapsed() -> None:
     assert html.startswith('<details class="audit-dropdown" open>')
     assert "1 verdict(s) DISAGREE" in html.split("</summary>")[0]
     assert errata()._repr_html_().startswith('<div class="audit-table">')
+
+
+# ------------------------------------------------------------------ the chapter shape (issue 12)
+
+def _course_counts():
+    import importlib.util
+
+    spec = importlib.util.spec_from_file_location("course_counts", ROOT / "benchmarks" / "course_counts.py")
+    module = importlib.util.module_from_spec(spec)
+    assert spec.loader is not None
+    spec.loader.exec_module(module)
+    return module
+
+
+COUNTS = _course_counts()
+#: The chapters that derive a model: their derivation steps are visible SymPy cells.
+MODEL_CHAPTERS = ("02_twip_newton_euler.ipynb", "03_twip_linearization.ipynb", "09_propeller_model.ipynb")
+#: What a derivation cell's package check looks like (the notebook shows, the package checks).
+PACKAGE_CHECK = re.compile(r"^\s*assert |check_step\(|equivalent\(", re.M)
+
+
+@pytest.mark.parametrize("path", NOTEBOOKS, ids=lambda p: p.name)
+def test_chapter_opens_with_learning_objectives(path: Path) -> None:
+    first = _source(_cells(path)[0])
+    assert "What you will be able" in first, f"{path.name}: no learning objectives in the first cell"
+    objectives = first[first.index("What you will be able"):]
+    assert sum(line.lstrip().startswith("- ") for line in objectives.splitlines()) >= 2, path.name
+
+
+@pytest.mark.parametrize("path", NOTEBOOKS, ids=lambda p: p.name)
+def test_chapter_shows_a_drawing_of_the_package(path: Path) -> None:
+    counts = COUNTS.notebook_counts(json.loads(path.read_text()))
+    assert counts["drawings"] >= 1, f"{path.name}: no diagram or sketch drawn by coursekit.views.figures"
+
+
+@pytest.mark.parametrize("name", MODEL_CHAPTERS)
+def test_model_chapter_shows_its_derivation_in_sympy_cells_checked_by_the_package(name: str) -> None:
+    code = [_source(c) for c in _cells(ROOT / "notebooks" / name) if c["cell_type"] == "code"]
+    sympy_cells = [c for c in code if COUNTS.SYMPY.search(c)]
+    assert len(sympy_cells) >= 5, f"{name}: {len(sympy_cells)} SymPy cells"
+    checked = [c for c in sympy_cells if PACKAGE_CHECK.search(c)]
+    assert len(checked) >= 5, f"{name}: only {len(checked)} SymPy cells check their step against the package"
+    assert max(len(c.splitlines()) for c in checked) <= 30, f"{name}: a derivation cell is too long to read"
+
+
+def test_course_counts_counts_what_it_says() -> None:
+    nb = {"cells": [
+        {"cell_type": "markdown", "source": ["One two three {glue:text}`x:.2f` `twip.eq41`.\n:::{exercise}\n"]},
+        {"cell_type": "code", "source": ["from coursekit.views.figures.block_diagrams import continuous_loop\n"
+                                         "import sympy as sp\nfig = continuous_loop()\ncheck_answer(\"ch1.ex1\", 2)"],
+         "outputs": [{"data": {"image/png": "iVBOR", "text/plain": "<Figure>"}}]},
+        {"cell_type": "code", "source": ["state_feedback_loop(1)"],
+         "outputs": [{"data": {"image/png": "iVBOR"}}]},
+    ]}
+    c = COUNTS.notebook_counts(nb)
+    assert (c["glued_numbers"], c["inline_claim_ids"], c["exercises"], c["coding_exercises"]) == (1, 1, 1, 1)
+    assert (c["drawings"], c["figures"], c["sympy_cells"]) == (1, 2, 1)  # state_feedback_loop not imported

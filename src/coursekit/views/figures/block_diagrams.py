@@ -1,7 +1,10 @@
-"""Block diagrams of the robot's closed loops, drawn with matplotlib.
+"""Block diagrams of the two plants' closed loops, drawn with matplotlib.
 
-Four diagrams, each a :class:`matplotlib.figure.Figure`, with the symbols of the
-notation page (``book/notation.md``):
+Seven diagrams, each a :class:`matplotlib.figure.Figure`, with the symbols of the
+notation page (``book/notation.md``), five of the robot:
+
+* :func:`linearized_plant` (chapter 3): the nonlinear robot and its linearization
+  :math:`G(s)`, from the wheel's speed to the tilt, with the small-angle rules between;
 
 * :func:`continuous_loop` (chapter 4): unity negative feedback, reference
   :math:`R(s)`, error :math:`E(s)`, the PID :math:`C(s)`, the plant :math:`G(s)`
@@ -14,7 +17,14 @@ notation page (``book/notation.md``):
   steppers, the body, the IMU and the complementary filter of Eq. (103), and the
   speed estimate with its low-pass filter;
 * :func:`state_feedback_loop` (chapter 8): the discrete LQR with the Kalman
-  estimator (:mod:`coursekit.studies.balancing_lqr`).
+  estimator (:mod:`coursekit.studies.balancing_lqr`);
+
+and two of the propeller pendulum (chapter 10), the same functions relabelled:
+
+* :func:`propeller_loop`: :func:`continuous_loop` with the motor voltage :math:`V(s)`
+  in, the arm angle :math:`\\Theta(s)` out;
+* :func:`propeller_state_feedback_loop`: :func:`state_feedback_loop` in continuous time
+  on the measured state, with the reference gain :math:`\\bar N`.
 
 They are built from three primitives, :func:`block`, :func:`summing_junction` and
 :func:`arrow` (plus :func:`point` for a take-off point or a terminal). Each drawn
@@ -38,7 +48,10 @@ __all__ = [
     "connections",
     "continuous_loop",
     "firmware_cascade",
+    "linearized_plant",
     "point",
+    "propeller_loop",
+    "propeller_state_feedback_loop",
     "sampled_loop",
     "state_feedback_loop",
     "summing_junction",
@@ -163,23 +176,44 @@ def _region(ax: Any, x0: float, y0: float, x1: float, y1: float, text: str) -> N
     ax.text(x0 + 0.08, y1 - 0.06, text, ha="left", va="top", fontsize=_FONT - 2, color="0.35", gid="region")
 
 
-def continuous_loop() -> Any:
-    """Chapter 4's loop: unity negative feedback around the PID :math:`C(s)` and the plant :math:`G(s)`."""
+def continuous_loop(*, reference: str = "$R(s)$", error: str = "$E(s)$", controller: str = "$C(s)$",
+                    controller_caption: str = "PID, $K_p + K_i/s + K_d s$", command: str = r"$s\Theta_r(s)$",
+                    command_word: str = "wheel speed", plant: str = "$G(s)$",
+                    plant_caption: str = "robot, Eq. (64)", output: str = r"$\Theta_p(s)$",
+                    output_word: str = "tilt", feedback_word: str = "measured tilt") -> Any:
+    r"""Unity negative feedback around a controller :math:`C(s)` and a plant :math:`G(s)`.
+
+    The defaults draw chapter 4's robot loop (wheel speed :math:`s\Theta_r(s)` in, tilt
+    :math:`\Theta_p(s)` out); the arguments relabel the signals and blocks for another
+    plant (see :func:`propeller_loop`).
+    """
     fig, ax = _axes((7.6, 2.4), (-0.2, 8.4), (0.1, 2.35))
     y = 1.55
     r_in = point(ax, "reference", 0.0, y, dot=False)
     s = summing_junction(ax, "error", 1.3, y, {"left": "+", "bottom": "-"})
-    c = block(ax, "C", 3.2, y, "$C(s)$", w=1.3, caption="PID, $K_p + K_i/s + K_d s$")
-    g = block(ax, "G", 5.75, y, "$G(s)$", w=1.3, caption="robot, Eq. (64)")
+    c = block(ax, "C", 3.2, y, controller, w=1.3, caption=controller_caption)
+    g = block(ax, "G", 5.75, y, plant, w=1.3, caption=plant_caption)
     b = point(ax, "branch", 6.85, y)
-    out = point(ax, "tilt", 8.2, y, dot=False)
-    arrow(ax, r_in, s, _h(r_in, s, "right"), "$R(s)$", "reference")
-    arrow(ax, s, c, _h(s, c), "$E(s)$", "error")
-    arrow(ax, c, g, _h(c, g), r"$s\Theta_r(s)$", "wheel speed")
-    arrow(ax, g, out, [g.port("right"), (b.x, y), out.port("left")], r"$\Theta_p(s)$", "tilt", at=1)
+    out = point(ax, output_word, 8.2, y, dot=False)
+    arrow(ax, r_in, s, _h(r_in, s, "right"), reference, "reference")
+    arrow(ax, s, c, _h(s, c), error, "error")
+    arrow(ax, c, g, _h(c, g), command, command_word)
+    arrow(ax, g, out, [g.port("right"), (b.x, y), out.port("left")], output, output_word, at=1)
     arrow(ax, b, s, [b.port("bottom"), (b.x, 0.42), (s.x, 0.42), s.port("bottom")],
-          None, "measured tilt", at=1, side="above")
+          None, feedback_word, at=1, side="above")
     return fig
+
+
+def propeller_loop() -> Any:
+    r"""Chapter 10's loop: unity negative feedback, :math:`e = r - \theta`, around the
+    controller :math:`C(s)` and the propeller pendulum
+    :math:`G(s) = (K/J) / (s^2 + (c/J)s + mgL/J)` (teles2019 Section 3.1), which the
+    course closes with python-control's ``feedback(C*G, 1)``
+    (:func:`coursekit.design.loops.unity_feedback`)."""
+    return continuous_loop(controller_caption="PID, lead-lag, ...", command="$V(s)$",
+                           command_word="motor voltage",
+                           plant_caption=r"pendulum, $\dfrac{K/J}{s^2 + (c/J)s + mgL/J}$",
+                           output=r"$\Theta(s)$", output_word="arm angle", feedback_word="measured angle")
 
 
 def sampled_loop(sample_time: float | None = None) -> Any:
@@ -260,26 +294,129 @@ def firmware_cascade() -> Any:
     return fig
 
 
-def state_feedback_loop() -> Any:
-    """Chapter 8's state feedback: :math:`u[k] = -K\\hat x[k]`, a zero-order hold, the robot, a Kalman estimator."""
+def state_feedback_loop(*, gain: str = "$-K$", gain_caption: str = "LQR gain", hold: str | None = "ZOH",
+                        plant: str = r"$\dot x = A x + B u$", plant_caption: str = "robot, four states",
+                        state: str = r"$x = (\theta_p, \dot\theta_p, \varphi, \dot\varphi)$",
+                        command: tuple[str, str] = ("$u[k]$", "wheel acceleration"), held: str = "$u(t)$",
+                        estimator: str | None = "Kalman filter",
+                        estimator_caption: str = "estimates $\\hat x[k]$",
+                        measured: tuple[str, str] = ("$y$", "tilt estimate,\ngyro rate,\nstep count"),
+                        estimate: str = r"$\hat x[k]$", reference: tuple[str, str] | None = None,
+                        output: tuple[str, str, str] | None = None) -> Any:
+    """State feedback :math:`u = -K x`, drawn by default as chapter 8's discrete LQR:
+    :math:`u[k] = -K\\hat x[k]`, a zero-order hold, the robot, a Kalman estimator.
+
+    ``hold=None`` drops the hold (a continuous loop), ``estimator=None`` feeds the
+    measured state straight back to the gain; ``reference=(r, Nbar)`` adds a reference
+    through the gain ``Nbar`` and a junction, :math:`u = \\bar N r - K x` (then ``gain``
+    is drawn with the junction's minus sign), and ``output=(y, C, word)`` draws the output
+    :math:`y = C x` leaving the loop. :func:`propeller_state_feedback_loop` uses all four.
+    """
+    continuous = hold is None and estimator is None
+    if continuous and reference is None:
+        raise ValueError("reference: the continuous, measured-state loop (hold=None, estimator=None) needs one")
+    if not continuous and (reference is not None or output is not None or hold is None or estimator is None):
+        raise ValueError("hold, estimator: drop both (hold=None, estimator=None) to draw a reference or an output")
+    if continuous:
+        return _continuous_state_feedback(gain, gain_caption, plant, plant_caption, state, command,
+                                          reference, output, measured)
+    return _discrete_state_feedback(gain, gain_caption, hold, plant, plant_caption, state, command, held,
+                                    estimator, estimator_caption, measured, estimate)
+
+
+def _discrete_state_feedback(gain: str, gain_caption: str, hold: str | None, plant: str, plant_caption: str,
+                             state: str, command: tuple[str, str], held: str, estimator: str | None,
+                             estimator_caption: str, measured: tuple[str, str], estimate: str) -> Any:
     fig, ax = _axes((8.0, 3.0), (-0.3, 8.9), (-0.35, 2.55))
     y1, y2 = 1.85, 0.25
-    k = block(ax, "gain", 2.2, y2, "$-K$", w=1.0, caption="LQR gain")
+    k = block(ax, "gain", 2.2, y2, gain, w=1.0, caption=gain_caption)
     corner = point(ax, "u", 0.2, y1, dot=False)
-    z = block(ax, "ZOH", 2.6, y1, "ZOH", w=1.0)
-    g = block(ax, "robot", 5.0, y1, r"$\dot x = A x + B u$", w=2.0, h=0.65, caption="robot, four states")
-    est = block(ax, "estimator", 5.6, y2, "Kalman filter", w=1.6, caption="estimates $\\hat x[k]$")
+    z = block(ax, "ZOH", 2.6, y1, str(hold), w=1.0)
+    g = block(ax, "robot", 5.0, y1, plant, w=2.0, h=0.65, caption=plant_caption)
+    est = block(ax, "estimator", 5.6, y2, str(estimator), w=1.6, caption=estimator_caption)
     b_u = point(ax, "u branch", 1.85, y1)
     arrow(ax, k, z, [k.port("left"), (corner.x, y2), (corner.x, y1), z.port("left")],
-          "$u[k]$", "wheel acceleration", at=2, side="above")
-    arrow(ax, z, g, _h(z, g), "$u(t)$")
+          command[0], command[1], at=2, side="above")
+    arrow(ax, z, g, _h(z, g), held)
     arrow(ax, g, est, [g.port("right"), (7.6, y1), (7.6, y2), est.port("right")],
-          "$y$", "tilt estimate,\ngyro rate,\nstep count", at=1, side="left")
+          measured[0], measured[1], at=1, side="left")
     arrow(ax, b_u, est, [b_u.port("bottom"), (b_u.x, 1.05), (est.x - 0.4, 1.05),
                          (est.x - 0.4, est.port("top")[1])])
-    arrow(ax, est, k, _h(est, k, "left", "right"), r"$\hat x[k]$")
-    ax.text(5.0, y1 + 0.52, r"$x = (\theta_p, \dot\theta_p, \varphi, \dot\varphi)$", ha="center",
-            va="bottom", fontsize=_FONT - 1, gid="state")
+    arrow(ax, est, k, _h(est, k, "left", "right"), estimate)
+    ax.text(5.0, y1 + 0.52, state, ha="center", va="bottom", fontsize=_FONT - 1, gid="state")
+    return fig
+
+
+def _continuous_state_feedback(gain: str, gain_caption: str, plant: str, plant_caption: str, state: str,
+                               command: tuple[str, str], reference: tuple[str, str],
+                               output: tuple[str, str, str] | None, measured: tuple[str, str]) -> Any:
+    fig, ax = _axes((8.6, 3.0), (-0.3, 9.5), (-0.35, 2.55))
+    y1, y2 = 1.85, 0.25
+    r_in = point(ax, "reference", -0.1, y1, dot=False)
+    nbar = block(ax, "reference gain", 0.9, y1, reference[1], w=0.75, caption="reference gain")
+    s = summing_junction(ax, "sum", 2.0, y1, {"left": "+", "bottom": "-"})
+    g = block(ax, "plant", 4.5, y1, plant, w=1.9, h=0.65, caption=plant_caption)
+    b = point(ax, "state branch", 6.2, y1)
+    k = block(ax, "gain", 4.5, y2, gain, w=1.0, caption=gain_caption)
+    arrow(ax, r_in, nbar, _h(r_in, nbar, "right"), reference[0], "reference")
+    arrow(ax, nbar, s, _h(nbar, s))
+    arrow(ax, s, g, _h(s, g), command[0], command[1])
+    if output is not None:
+        c = block(ax, "C", 7.25, y1, output[1], w=1.0)
+        out = point(ax, "output", 9.2, y1, dot=False)
+        arrow(ax, g, c, [g.port("right"), (b.x, y1), c.port("left")], None, None)
+        arrow(ax, c, out, _h(c, out, "right"), output[0], output[2])
+    arrow(ax, b, k, [b.port("bottom"), (b.x, y2), k.port("right")], measured[0], measured[1], at=0,
+          side="right")
+    arrow(ax, k, s, [k.port("left"), (s.x, y2), s.port("bottom")], "$Kx$", None, at=0, side="above")
+    ax.text(4.5, y1 + 0.52, state, ha="center", va="bottom", fontsize=_FONT - 1, gid="state")
+    return fig
+
+
+def propeller_state_feedback_loop() -> Any:
+    """Chapter 10's regulator (teles2019 Section 3.10): :math:`u = \\bar N r - K x` on the
+    measured state :math:`x = (\\theta, \\dot\\theta)`, the voltage :math:`V = u` into the
+    pendulum, the angle :math:`\\theta = C x` out
+    (:func:`coursekit.design.state_feedback.state_feedback_loop`)."""
+    return state_feedback_loop(gain="$K$", gain_caption="state-feedback gain", hold=None,
+                               plant_caption="pendulum, companion form",
+                               state=r"$x = (\theta, \dot\theta)$", command=("$V$", "motor voltage"),
+                               estimator=None, measured=("$x$", "measured state"),
+                               reference=("$r$", r"$\bar N$"), output=(r"$\theta$", "$C$", "arm angle"))
+
+
+def linearized_plant() -> Any:
+    """Chapter 3's step: the nonlinear robot of Eqs. (43)-(44) (corrected) and the linear plant
+    :math:`G(s)` of Eqs. (60)-(61), both driven by the wheel's speed (the input of the
+    thesis's Eq. (64)) and giving the tilt; the arrow between them says what linearizing
+    and the Laplace transform do."""
+    fig, ax = _axes((8.6, 3.4), (-0.2, 9.6), (-0.25, 3.25))
+    y1, y2 = 2.55, 0.65
+    top_in = point(ax, "wheel speed", 0.0, y1, dot=False)
+    nl = block(ax, "nonlinear", 4.6, y1, "nonlinear robot, Eqs. (43)$-$(44)\nwith $\\sin\\theta_p$, "
+               "$\\cos\\theta_p$, $\\dot\\theta_p^2$", w=3.6, h=0.8)
+    top_out = point(ax, "tilt", 9.3, y1, dot=False)
+    low_in = point(ax, "wheel speed (s)", 0.0, y2, dot=False)
+    g = block(ax, "G", 4.6, y2, r"$G(s) = \dfrac{-(\mathbb{C} + \mathbb{D})\,s}"
+              r"{(\mathbb{A} + \mathbb{E})\,s^2 - \mathbb{B}}$", w=3.6, h=0.9,
+              caption="linear plant, Eqs. (60)$-$(61) with the sign of Eq. (58) corrected; numbers: Eq. (64)")
+    low_out = point(ax, "tilt (s)", 9.3, y2, dot=False)
+    arrow(ax, top_in, nl, _h(top_in, nl, "right"), r"$\dot\theta_r(t)$", "wheel speed")
+    arrow(ax, nl, top_out, _h(nl, top_out, "right", "left"), r"$\theta_p(t)$", "tilt")
+    arrow(ax, low_in, g, _h(low_in, g, "right"), r"$s\Theta_r(s)$", "wheel speed")
+    arrow(ax, g, low_out, _h(g, low_out, "right", "left"), r"$\Theta_p(s)$", "tilt")
+    head = ax.annotate("", xy=g.port("top"), xytext=nl.port("bottom"), zorder=1,
+                       arrowprops=dict(arrowstyle="-|>", color="0.45", lw=1.2, linestyle="--",
+                                       shrinkA=0, shrinkB=0, mutation_scale=12))
+    head.set_gid("step:arrow")
+    ym = (nl.port("bottom")[1] + g.port("top")[1]) / 2
+    ax.text(nl.x - 0.15, ym, "linearize about $\\theta_p = 0$, Eqs. (45)$-$(47):\n"
+            "$\\sin\\theta_p \\approx \\theta_p$,  $\\cos\\theta_p \\approx 1$,  "
+            "$\\dot\\theta_p^2 \\approx 0$", ha="right", va="center", fontsize=_FONT - 1,
+            gid="step:linearize")
+    ax.text(nl.x + 0.15, ym, "Laplace, zero initial state, Eqs. (57)$-$(58);\n"
+            "eliminate $T_r$, $X = R\\,\\Theta_r$, Eq. (59)", ha="left", va="center",
+            fontsize=_FONT - 1, gid="step:laplace")
     return fig
 
 

@@ -34,7 +34,7 @@ from matplotlib.patches import Circle, Polygon
 
 from coursekit.params import TwoWheeledPendulumParams
 
-__all__ = ["chassis_fbd", "robot_sketch", "wheel_fbd", "DEFAULT_TILT_DEG"]
+__all__ = ["chassis_fbd", "robot_sketch", "small_angle_sketch", "wheel_fbd", "DEFAULT_TILT_DEG"]
 
 #: The tilt at which the sketch and the chassis's diagram are drawn, degrees (positive:
 #: leaning towards +x). Large enough to see, small enough to read as "near upright".
@@ -235,4 +235,68 @@ def chassis_fbd(params: TwoWheeledPendulumParams | None = None,
     _vertical_and_tilt(ax, axle, 1.1 * p.H, tilt, radius=0.8 * p.H)
     _label(ax, "l", (g[0] - 0.25 * f, g[1] - 0.15 * f), "$l$", _COORD)
     _finish(ax, "Chassis: forces on it, positive x right, y up, torques clockwise")
+    return fig
+
+
+def small_angle_sketch(params: TwoWheeledPendulumParams | None = None, tilt_deg: float = 25.0,
+                       source_range_deg: float = 10.0) -> Figure:
+    r"""Where the small-angle rules of chapter 3 enter (the thesis's Eqs. (45)-(47)).
+
+    Left: the chassis reduced to its centre of mass at distance ``l`` from the axle,
+    tilted by ``theta_p`` (drawn larger than life, ``tilt_deg``), with the centre of
+    mass's horizontal offset :math:`l\sin\theta_p \approx l\theta_p`, its height
+    :math:`l\cos\theta_p \approx l`, and the weight, whose torque about the axle
+    :math:`m_p g l\sin\theta_p \approx \mathbb{B}\theta_p` (Eq. (51)). Right: the relative
+    error of the two rules against the tilt, with the thesis's stated range
+    (``source_range_deg``) marked. The drawing is to scale in ``l``. The arrows and labels follow the module's gids
+    (``coord:l sin``, ``coord:l cos``, ``force:m_p g``); the error curves are lines with
+    gids ``error:sin`` and ``error:cos``, the range ``range``.
+    """
+    p = params or TwoWheeledPendulumParams()
+    if not 0.0 < tilt_deg < 90.0:
+        raise ValueError(f"tilt_deg must be between 0 and 90 degrees, got {tilt_deg!r}")
+    if not 0.0 < source_range_deg < 90.0:
+        raise ValueError(f"source_range_deg must be between 0 and 90 degrees, got {source_range_deg!r}")
+    tilt = math.radians(tilt_deg)
+    fig, (ax, ax_err) = plt.subplots(1, 2, figsize=(8.6, 4.0), layout="constrained",
+                                     gridspec_kw={"width_ratios": [1.0, 1.25]})
+    axle = (0.0, 0.0)
+    g = _com(p, axle, tilt)
+    ax.plot([axle[0], g[0]], [axle[1], g[1]], color="0.3", lw=3, solid_capstyle="round", gid="chassis axis")
+    ax.plot(*axle, "o", color="0.2", ms=7, gid="axle")
+    _label(ax, "axle", (axle[0] + 0.08 * p.l, axle[1] - 0.1 * p.l), "axle", "0.3", ha="left", fontsize=9)
+    ax.plot(*g, marker="o", ms=10, mfc="white", mec="k", gid="com")
+    ax.plot(*g, marker="+", ms=10, color="k")
+    _label(ax, "l", ((axle[0] + g[0]) / 2 + 0.12 * p.l, (axle[1] + g[1]) / 2 - 0.02 * p.l), "$l$", _COORD)
+    _vertical_and_tilt(ax, axle, 1.25 * p.l, tilt, radius=0.55 * p.l)
+    _force(ax, "l sin", (axle[0], g[1]), (g[0] - axle[0], 0.0), r"$l\sin\theta_p \approx l\,\theta_p$",
+           label_at=(g[0] / 2, g[1] + 0.12 * p.l), kind="coord", color=_COORD)
+    x_dim = -0.3 * p.l
+    ax.plot([x_dim - 0.05 * p.l, g[0]], [g[1], g[1]], color="0.6", lw=0.6, ls=":")
+    _force(ax, "l cos", (x_dim, axle[1]), (0.0, g[1] - axle[1]), r"$l\cos\theta_p \approx l$",
+           label_at=(x_dim - 0.06 * p.l, g[1] / 2), kind="coord", color=_COORD)
+    ax.texts[-1].set_ha("right")
+    _force(ax, "m_p g", g, (0.0, -0.75 * p.l), "$m_p g$", label_at=(g[0] + 0.25 * p.l, g[1] - 0.55 * p.l))
+    _finish(ax, f"Centre of mass, tilt drawn at {tilt_deg:g}°")
+    (x0, x1), (y0, y1) = ax.get_xlim(), ax.get_ylim()
+    ax.text((x0 + x1) / 2, y0, "torque of the weight about the axle:\n"
+            r"$m_p g\,l\sin\theta_p \approx \mathbb{B}\,\theta_p$, Eq. (51);" + "\n"
+            r"and $\dot\theta_p^2 \approx 0$ (second order), Eq. (47)",
+            ha="center", va="top", fontsize=9, gid="note:gravity")
+    ax.set_ylim(y0 - 0.5 * (y1 - y0), y1)
+    deg = [0.5 * k for k in range(1, 61)]
+    rad = [math.radians(d) for d in deg]
+    ax_err.plot(deg, [100 * (r - math.sin(r)) / math.sin(r) for r in rad], color="C0", gid="error:sin",
+                label=r"$\sin\theta_p \approx \theta_p$")
+    ax_err.plot(deg, [100 * (1 - math.cos(r)) / math.cos(r) for r in rad], color="C1", ls="--",
+                gid="error:cos", label=r"$\cos\theta_p \approx 1$")
+    ax_err.axvline(source_range_deg, color="k", lw=0.9, ls=":", gid="range")
+    ax_err.text(source_range_deg + 0.5, 0.96, f"thesis's range, {source_range_deg:g}°",
+                transform=ax_err.get_xaxis_transform(), ha="left", va="top", fontsize=9, gid="label:range")
+    ax_err.set_xlabel(r"tilt $\theta_p$ (degrees)")
+    ax_err.set_ylabel("relative error of the rule (%)")
+    ax_err.set_xlim(0, 30)
+    ax_err.set_ylim(0, None)
+    ax_err.legend(fontsize=9, loc="upper left")
+    ax_err.set_title("How wrong each rule is", fontsize=10)
     return fig
