@@ -1,13 +1,14 @@
 """Accessibility of the built book (issue 12, item 10): axe-core on every page, alt text.
 
 * **axe-core** (``node_modules/axe-core/axe.min.js``, installed by ``npm ci`` from
-  ``package.json``) is injected into every page of the built book (those ``_toc.yml``
-  lists, ``genindex.html``, ``search.html`` and any other page in the build) in headless
-  Chromium, once the page has loaded and MathJax has typeset it, and run with its
-  default rules (WCAG 2.0/2.1/2.2 A and AA, and best practices). A violation of impact
-  *serious* or *critical* fails the test, which prints for each one the rule id, its
-  impact, the page and the CSS targets of the nodes (and axe's help link). Moderate
-  and minor ones are not failures.
+  ``package.json``; the helpers are in ``tests/axe_check.py``) runs on every page of the
+  built book (those ``_toc.yml`` lists, ``genindex.html``, ``search.html`` and any other
+  page in the build) inside ``tests/test_browser.py``'s visit of the page, once it has
+  loaded and MathJax has typeset it, with its default rules (WCAG 2.0/2.1/2.2 A and AA,
+  and best practices): one page load serves every check. A violation of impact
+  *serious* or *critical* is a problem of the page, reported with the rule id, its
+  impact and the CSS targets of the nodes (and axe's help link). Moderate and minor
+  ones are not failures. Here, the checker is shown to fail on known violations.
 * **Alt text**: every ``<img>`` in a page's content (``article.bd-article``) has an
   ``alt`` that is not empty and is not a file name or path. MyST-NB gives a notebook
   figure without ``mystnb.image.alt`` metadata the image's own path as its alt
@@ -28,112 +29,22 @@ is a failure; the alt-text test reads the built HTML and needs no browser (marke
 
 from __future__ import annotations
 
-import os
 import re
-from dataclasses import dataclass
 from html.parser import HTMLParser
-from pathlib import Path, PurePosixPath
+from pathlib import PurePosixPath
 from typing import Any
 
 import pytest
 
+from axe_check import failing, report, require_axe, run_axe
 from coursekit.sphinx_a11y import fix_body
 from test_browser import (  # noqa: F401  (site is a fixture)
     GENERATED_PAGES,
-    TOC_PAGES,
     VIEWPORT,
     Site,
     built_pages,
     site,
 )
-
-ROOT = Path(__file__).resolve().parent.parent
-AXE_JS = ROOT / "node_modules" / "axe-core" / "axe.min.js"
-#: The impacts that fail the test (axe's are minor, moderate, serious, critical).
-FAILING_IMPACTS = frozenset({"serious", "critical"})
-MATHJAX_TIMEOUT_MS = 20_000
-
-
-# --------------------------------------------------------------------------- axe
-
-
-@dataclass(frozen=True)
-class Violation:
-    rule: str
-    impact: str
-    help: str
-    url: str
-    targets: tuple[str, ...]
-
-    def lines(self, page: str) -> list[str]:
-        head = f"{self.rule} ({self.impact}) on {page}: {len(self.targets)} node(s): {self.help}"
-        return [head, *(f"    {t}" for t in self.targets), f"    see {self.url}"]
-
-
-def _require_axe() -> str:
-    if not AXE_JS.is_file():
-        why = f"axe-core not found at {AXE_JS}: run `npm ci` (package.json pins axe-core)"
-        if os.environ.get("CI"):
-            pytest.fail(f"{why} (CI is set, so this is a failure, not a skip)", pytrace=False)
-        pytest.skip(why)
-    return AXE_JS.read_text(encoding="utf-8")
-
-
-_AXE_RUN_JS = """
-async () => {
-  const result = await axe.run(document, {resultTypes: ['violations']});
-  return result.violations.map(v => ({
-    rule: v.id, impact: v.impact || '', help: v.help, url: v.helpUrl,
-    targets: v.nodes.map(n => n.target.map(t => Array.isArray(t) ? t.join(' >>> ') : t)
-                                       .join(' >>> ')),
-  }));
-}
-"""
-
-
-def run_axe(page: Any, axe_source: str) -> list[Violation]:
-    """Inject axe-core into the loaded ``page`` and return every violation it finds."""
-    page.add_script_tag(content=axe_source)
-    return [Violation(v["rule"], v["impact"], v["help"], v["url"], tuple(v["targets"]))
-            for v in page.evaluate(_AXE_RUN_JS)]
-
-
-def failing(violations: list[Violation]) -> list[Violation]:
-    """The violations that fail the test: impact serious or critical."""
-    return [v for v in violations if v.impact in FAILING_IMPACTS]
-
-
-def report(pages: dict[str, list[Violation]]) -> str:
-    """One block per failing violation: rule id, impact, page, node targets."""
-    lines = []
-    for rel, violations in pages.items():
-        for v in failing(violations):
-            lines.extend(v.lines(rel))
-    return "\n".join(lines)
-
-
-_MATHJAX_JS = """
-(timeoutMs) => {
-  if (!window.MathJax || !MathJax.startup || !MathJax.startup.promise) return 'none';
-  const timeout = new Promise(done => setTimeout(() => done('timeout'), timeoutMs));
-  return Promise.race([MathJax.startup.promise.then(() => 'done', () => 'rejected'), timeout]);
-}
-"""
-
-
-def axe_page(browser: Any, site: Site, rel: str, axe_source: str) -> list[Violation]:
-    """Load ``rel`` of the built book, let it settle (MathJax, fonts) and run axe on it."""
-    context = browser.new_context(viewport=VIEWPORT)
-    try:
-        page = context.new_page()
-        page.goto(site.url(rel), wait_until="load")
-        page.wait_for_load_state("networkidle")
-        page.evaluate(_MATHJAX_JS, MATHJAX_TIMEOUT_MS)
-        page.evaluate("() => document.fonts.ready.then(() => true)")
-        return run_axe(page, axe_source)
-    finally:
-        context.close()
-
 
 # ---------------------------------------------------------------------- alt text
 
@@ -248,7 +159,7 @@ def test_axe_fails_on_known_violations_and_passes_once_fixed(chromium: Any) -> N
     page tests can fail), and none once :func:`fix_body` and the search-button template
     have fixed that markup."""
     browser = chromium.require()
-    axe_source = _require_axe()
+    axe_source = require_axe()
     context = browser.new_context(viewport=VIEWPORT)
     try:
         page = context.new_page()
@@ -271,38 +182,6 @@ def test_axe_fails_on_known_violations_and_passes_once_fixed(chromium: Any) -> N
 
 
 # ---------------------------------------------------------------- the built book
-
-
-def _axe_book_pages(rels: list[str], site: Site, chromium: Any) -> None:
-    site.require()
-    browser = chromium.require()
-    axe_source = _require_axe()
-    results = {}
-    for rel in rels:
-        assert (site.html_dir / rel).is_file(), f"{rel} is not in the build ({site.html_dir})"
-        results[rel] = axe_page(browser, site, rel, axe_source)
-    text = report(results)
-    if text:
-        pytest.fail("axe-core found serious or critical violations:\n" + text, pytrace=False)
-
-
-@pytest.mark.browser
-@pytest.mark.book
-@pytest.mark.parametrize("rel", TOC_PAGES + GENERATED_PAGES)
-def test_axe_page(rel: str, site: Site, chromium: Any) -> None:
-    """No serious or critical axe-core violation on the page."""
-    _axe_book_pages([rel], site, chromium)
-
-
-@pytest.mark.browser
-@pytest.mark.book
-def test_axe_pages_not_in_toc(site: Site, chromium: Any) -> None:
-    """Any other page of the build gets the same check."""
-    site.require()
-    listed = set(TOC_PAGES) | {"index.html"}
-    extra = [rel for rel in built_pages(site.html_dir) if rel not in listed]
-    if extra:
-        _axe_book_pages(extra, site, chromium)
 
 
 @pytest.mark.book

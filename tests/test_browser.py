@@ -12,6 +12,9 @@ the test loads the page from a local HTTP server and fails if
 * an image did not load;
 * an internal link points to a file missing from the build, or to an anchor
   (``#id``) missing from its target page;
+* axe-core (``tests/axe_check.py``, injected once the page has settled) finds a
+  violation of impact serious or critical (the accessibility check of
+  ``tests/test_accessibility.py``, run in the same visit so that each page loads once);
 * the page weighs too much: every byte it loads, shared assets included (theme,
   MathJax, the explorer's module, fonts), over 5 MB, either as transferred (the test
   server compresses text like a static web host) or as decoded on disk; the explorer page
@@ -50,6 +53,7 @@ import yaml
 
 ROOT = Path(__file__).resolve().parent.parent
 
+from axe_check import axe_if_installed, failing, run_axe  # noqa: E402
 from conftest import CHROMIUM_ARGS, CHROMIUM_PATH, Chromium, serve_directory  # noqa: E402,F401
 VIEWPORT = {"width": 1280, "height": 900}
 SCREENSHOT_SCALE = 0.75   # device pixels per CSS pixel: the layout is the same
@@ -458,9 +462,16 @@ def _check_links(page: Any, site: Site, report: PageReport, page_url: str) -> No
                                  f"no id={fragment!r} in {rel}")
 
 
+def _check_axe(page: Any, axe_source: str, report: PageReport) -> None:
+    """axe-core's serious and critical violations on the page (tests/axe_check.py)."""
+    for v in failing(run_axe(page, axe_source)):
+        report.add("axe", "\n".join(v.lines(report.rel)))
+
+
 def check_page(browser: Any, site: Site, rel: str, *, screenshot_dir: Path | None,
-               expect_url: str | None = None) -> PageReport:
-    """Load ``rel`` in a fresh browser context and run every check on it."""
+               expect_url: str | None = None, axe_source: str | None = None) -> PageReport:
+    """Load ``rel`` in a fresh browser context and run every check on it (axe-core's too,
+    given its source)."""
     report = PageReport(rel)
     base = site.url("")
     context = browser.new_context(viewport=VIEWPORT, device_scale_factor=SCREENSHOT_SCALE)
@@ -515,6 +526,8 @@ def check_page(browser: Any, site: Site, rel: str, *, screenshot_dir: Path | Non
         _check_images(page, report)
         _check_figures(page, report)
         _check_links(page, site, report, page.url)
+        if axe_source is not None:
+            _check_axe(page, axe_source, report)
         if screenshot_dir is not None:
             screenshot_dir.mkdir(parents=True, exist_ok=True)
             page.screenshot(path=str(screenshot_dir / screenshot_name(rel)), full_page=True)
@@ -543,14 +556,14 @@ def _fail_if_problems(reports: list[PageReport]) -> None:
 @pytest.mark.parametrize("rel", TOC_PAGES + GENERATED_PAGES)
 def test_page(rel: str, site: Site, chromium: Chromium, built_book: Any,
               record_property: Any) -> None:
-    """No errors, math typeset, images loaded, links and anchors resolve, weight within
-    budget; screenshot."""
+    """No errors, math typeset, images loaded, links and anchors resolve, no serious or
+    critical axe-core violation, weight within budget; screenshot."""
     site.require()
     browser = chromium.require()
     assert (site.html_dir / rel).is_file(), (
         f"{rel} is listed in _toc.yml but is not in the build ({site.html_dir})")
     shots = None if rel in GENERATED_PAGES else built_book.screenshots_dir
-    report = check_page(browser, site, rel, screenshot_dir=shots)
+    report = check_page(browser, site, rel, screenshot_dir=shots, axe_source=axe_if_installed())
     if report.resources:
         record_property("page_weight", report.weight())
         _check_weight(report)
@@ -576,7 +589,8 @@ def test_pages_not_in_toc(site: Site, chromium: Chromium, built_book: Any) -> No
     browser = chromium.require()
     listed = set(TOC_PAGES) | {REDIRECT_PAGE}
     extra = [rel for rel in built_pages(site.html_dir) if rel not in listed]
-    reports = [check_page(browser, site, rel, screenshot_dir=built_book.screenshots_dir)
+    axe = axe_if_installed() if extra else None
+    reports = [check_page(browser, site, rel, screenshot_dir=built_book.screenshots_dir, axe_source=axe)
                for rel in extra]
     for report in reports:
         _check_weight(report)
