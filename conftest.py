@@ -11,8 +11,8 @@ record says it failed in this run. The book build (the ``built_book`` fixture of
 ``tests/conftest.py``, and ``make book``) uses those copies, so no notebook is executed
 twice. ``--nbval-lax`` runs (outputs not compared) write nothing.
 
-**Order.** The notebooks run first, longest first, then two long test files, then the
-book and browser tests, then the other unit tests: with pytest-xdist (``make test``:
+**Order.** The notebooks run first, longest first, then the long test files that need no
+book (:data:`LEAD_FILES`), then the book and browser tests, then the other unit tests: with pytest-xdist (``make test``:
 ``-n auto --dist loadfile``, each notebook's cells in order on one worker and kernel)
 both cores stay busy while the book waits for the notebooks it is built from.
 
@@ -151,6 +151,11 @@ def _expected_seconds(path: Path) -> float:
         return 0.0
 
 
+#: Long test files that need no built book (the explorer's browser test builds its own page):
+#: they run right after the notebooks, while the book waits for the last notebook.
+LEAD_FILES = ("test_notebooks.py", "test_cli.py", "test_explorer_web.py")
+
+
 def _is_book_test(item: pytest.Item) -> bool:
     return item.get_closest_marker("book") is not None or item.get_closest_marker("browser") is not None
 
@@ -164,10 +169,11 @@ def pytest_collection_modifyitems(session: pytest.Session, config: pytest.Config
     rest = [i for i in items if not _is_nbval_cell(i) and not _is_book_test(i)]
     expected = {f: _expected_seconds(Path(f)) for f in {str(i.fspath) for i in notebooks}}
     notebooks.sort(key=lambda i: -expected[str(i.fspath)])    # stable: cells keep their order
-    lead = {str(i.fspath) for i in rest                         # long files that need no book
-            if Path(str(i.fspath)).name in ("test_notebooks.py", "test_cli.py")}
-    first = [i for i in rest if str(i.fspath) in lead]
-    items[:] = notebooks + first + book + [i for i in rest if str(i.fspath) not in lead]
+    lead = {str(i.fspath) for i in items if not _is_nbval_cell(i)   # long files that need no book
+            and Path(str(i.fspath)).name in LEAD_FILES}
+    first = [i for i in items if str(i.fspath) in lead]
+    items[:] = (notebooks + first + [i for i in book if str(i.fspath) not in lead]
+                + [i for i in rest if str(i.fspath) not in lead])
 
 
 def pytest_configure(config: pytest.Config) -> None:

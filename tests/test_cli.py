@@ -74,9 +74,15 @@ def registry_ids(**select) -> list[str]:
 # --------------------------------------------------------------------------
 
 
+@functools.lru_cache(maxsize=1)
+def audit_subprocess() -> subprocess.CompletedProcess[str]:
+    """``python -m coursekit audit`` once per test run (it recomputes every claim)."""
+    return run_cli("audit")
+
+
 class TestSubprocess:
     def test_audit_table(self) -> None:
-        proc = run_cli("audit")
+        proc = audit_subprocess()
         assert proc.returncode == 0, proc.stderr
         assert "twip.table3.j_p" in proc.stdout
         n = len(default_registry())
@@ -86,7 +92,7 @@ class TestSubprocess:
         assert "DISAGREES" not in proc.stderr
 
     def test_audit_text_is_the_audit_table(self) -> None:
-        proc = run_cli("audit")
+        proc = audit_subprocess()
         assert proc.stdout == audit_table().to_text() + "\n"
 
     def test_json_through_a_real_stdout(self) -> None:
