@@ -10,6 +10,7 @@ import pytest
 
 from coursekit.claims import CAUSES
 from coursekit.claimsets import plausibility_propeller as pp
+from coursekit.design.specs import damping_ratio
 from coursekit.params import PropellerPendulumParams
 from coursekit.sources import teles2019 as teles
 
@@ -44,7 +45,7 @@ def test_bounds_are_the_physics() -> None:
     # the report's J is about 3.5 times the largest inertia m and L allow
     assert teles.SECTION_3_1_INERTIA.value / j_hi == pytest.approx(3.48, abs=0.01)
     # Figure 11's overshoot gives zeta = 0.111, within 5 % of the identified 0.1137
-    z = pp.damping_from_overshoot(teles.SECTION_4_2_OPEN_LOOP_OVERSHOOT.value)
+    z = damping_ratio(teles.SECTION_4_2_OPEN_LOOP_OVERSHOOT.value)
     assert z == pytest.approx(0.1110, abs=2e-4)
     assert abs(z / teles.SECTION_3_1_DAMPING_RATIO.value - 1) < pp.DAMPING_TOLERANCE
 

@@ -13,7 +13,7 @@ student already knows. Four checks, each a claim:
   lies between ``sqrt(g/L)`` (all motor) and ``sqrt(3 g / (2 L))`` (all rod);
 * **inertia from the masses and lengths** (:func:`inertia_range`): with the mass ``m`` along
   the arm, ``J = int r^2 dm <= m L^2``; rod plus tip motor gives ``m L^2 / 3 <= J <= m L^2``;
-* **damping supported by the reported response** (:func:`damping_from_overshoot`): the
+* **damping supported by the reported response** (:func:`coursekit.design.specs.damping_ratio`): the
   open-loop overshoot that the report's Section 4.2 reads off its Figure 11 gives the damping
   ratio of the step it shows, ``zeta = -ln(OS) / sqrt(pi^2 + ln^2(OS))``.
 
@@ -39,7 +39,6 @@ __all__ = [
     "DAMPING_TOLERANCE",
     "all_positive",
     "claims",
-    "damping_from_overshoot",
     "frequency_range",
     "in_range",
     "inertia_range",
@@ -85,11 +84,6 @@ def in_range(value: float, bounds: tuple[float, float], rel: float = 0.0) -> boo
     return lo * (1.0 - rel) <= float(value) <= hi * (1.0 + rel)
 
 
-def damping_from_overshoot(overshoot_pct: float) -> float:
-    """The damping ratio of the second-order step that overshoots by ``overshoot_pct`` percent."""
-    return damping_ratio(overshoot_pct)
-
-
 def all_positive(values: Mapping[str, float]) -> bool:
     """Every value is a finite number > 0, except ``zeta`` (if present), which must lie in (0, 1)."""
     for name, v in values.items():
@@ -128,6 +122,9 @@ def claims(params: PropellerPendulumParams | None = None) -> list[Claim]:
     p = params or PropellerPendulumParams()
     j_pub = teles.SECTION_3_1_INERTIA.value if params is None else p.J
     os_pub = teles.SECTION_4_2_OPEN_LOOP_OVERSHOOT.value
+    w_lo, w_hi = frequency_range(p.L, p.g)
+    j_hi = inertia_range(p.m, p.L)[1]
+    zeta_os = damping_ratio(os_pub)
     return [
         _claim("prop.plaus.signs", "J, c, K and the coefficients of G(s) are positive, and 0 < zeta < 1",
                True, "", "reproduced",
@@ -137,32 +134,35 @@ def claims(params: PropellerPendulumParams | None = None) -> list[Claim]:
         _claim("prop.plaus.natural_frequency",
                "identified omega_n within the natural frequencies an arm of length L allows",
                p.omega_n, "rad/s", "differs",
-               "An arm of length L with its mass along it swings at least as fast as sqrt(g/L) = 5.90 rad/s "
-               "(rod plus tip motor: up to 7.22 rad/s), but the identified omega_n = 3.16 rad/s is slower: "
+               f"An arm of length L with its mass along it swings at least as fast as sqrt(g/L) = {w_lo:.2f} rad/s "
+               f"(rod plus tip motor: up to {w_hi:.2f} rad/s), but the identified omega_n = {p.omega_n:.2f} rad/s is slower: "
                "it cannot be this arm's, and indeed it was identified on the pendulum of the article the "
                "report cites as [1]. G(s) depends on omega_n, zeta and the static gain only, so every "
                "design on it is a design for that other pendulum; on an arm of these m and L the "
-               "lightly damped poles sit about twice as far out and a controller tuned for 3.16 rad/s "
+               "lightly damped poles sit about twice as far out and a controller tuned for "
+               f"{p.omega_n:.2f} rad/s "
                "must be checked again.",
                recompute=lambda: frequency_range(p.L, p.g),
                compare=lambda pub, rng: in_range(pub, rng), cause="inconsistent-data"),
         _claim("prop.plaus.inertia",
                "J = m g L / omega_n^2 within the inertia a mass m along an arm of length L allows",
                j_pub, "kg m^2", "differs",
-               "A mass m = 18 g spread along 0.282 m has at most J = m L^2 = 0.00143 kg m^2 about the pivot; "
-               "the report's 0.00498 is 3.5 times that (the same contradiction as the natural frequency, "
+               f"A mass m = {1e3 * p.m:.0f} g spread along {p.L:g} m has at most J = m L^2 = {j_hi:.5f} kg m^2 "
+               f"about the pivot; the report's {j_pub:g} is {j_pub / j_hi:.1f} times that (the same "
+               "contradiction as the natural frequency, "
                "since J = m g L / omega_n^2). The m g L factor cancels in G(s), so the printed plant and its "
                "designs do not change; but J and c are not this arm's inertia and friction, and any step "
                "that needs them in physical units (a torque budget, a feedforward in N m) inherits a "
-               "factor of 3.5.",
+               f"factor of {j_pub / j_hi:.1f}.",
                recompute=lambda: inertia_range(p.m, p.L),
                compare=lambda pub, rng: in_range(pub, rng), cause="inconsistent-data"),
         _claim("prop.plaus.damping",
                "identified zeta supported by the open-loop overshoot of Section 4.2 (Figure 11)",
                p.zeta, "", "reproduced",
-               "Figure 11's 70.4 % overshoot is the step of a plant with zeta = 0.111, 2 % below the "
-               "identified 0.1137 (the gap is the printed c, see the damping table): the reported "
+               f"Figure 11's {os_pub:g} % overshoot is the step of a plant with zeta = {zeta_os:.3f}, "
+               f"{100 * (1 - zeta_os / p.zeta):.0f} % below the identified {p.zeta:g} (the gap is the printed c, "
+               "see the damping table): the reported "
                "response supports a lightly damped plant with this damping ratio.",
-               recompute=lambda: damping_from_overshoot(os_pub),
+               recompute=lambda: damping_ratio(os_pub),
                tolerance=Tolerance(rel=DAMPING_TOLERANCE)),
     ]

@@ -120,10 +120,19 @@ def _between_zero_and(published: float, bound: float) -> bool:
     return 0 < published <= bound
 
 
+def _ratio(a: float, b: float) -> float:
+    """``a / b`` for a note, ``nan`` when ``b`` is 0 (a deliberately bad parameter set)."""
+    return a / b if b else math.nan
+
+
 def claims(numbers: Mapping[str, float] | None = None) -> list[Claim]:
     """The plausibility checks of Table 3 and Eq. (64) (``numbers`` replaces Table 3's)."""
     n = dict(table3() if numbers is None else numbers)
     src, tab = "cintra2021", "Table 3"
+    box = _ratio(chassis_inertia_bound(n["m_p"], n["L"], n["H"]), n["J_p"])
+    axle = _ratio(n["J_p"] + n["m_p"] * n["l"] ** 2, axle_inertia_bound(n["m_p"], n["l"]))
+    ring = _ratio(n["J_r"], wheel_ring_bound(n["m_r"], n["R"]))
+    height = _ratio(n["l"], n["H"])
     return [
         Claim(
             id=f"{PREFIX}.masses_positive", source=src, where=tab,
@@ -146,7 +155,7 @@ def claims(numbers: Mapping[str, float] | None = None) -> list[Claim]:
             recompute=lambda: chassis_inertia_bound(n["m_p"], n["L"], n["H"]),
             compare=_at_most, verdict="reproduced",
             note="Table 3's J_p is below the all-mass-in-the-corners bound, so it fits the stated "
-                 "mass and size (the bound is about 1.7 times larger).",
+                 f"mass and size (the bound is about {box:.1f} times larger).",
         ),
         Claim(
             id=f"{PREFIX}.axle_inertia_point_mass", source=src, where=tab,
@@ -155,7 +164,7 @@ def claims(numbers: Mapping[str, float] | None = None) -> list[Claim]:
             recompute=lambda: axle_inertia_bound(n["m_p"], n["l"]),
             compare=_at_least, verdict="reproduced",
             note="The parallel-axis theorem: the inertia the fall feels is at least m_p l^2, and "
-                 "with Table 3's J_p it is more than three times that.",
+                 f"with Table 3's J_p it is {axle:.1f} times that.",
         ),
         Claim(
             id=f"{PREFIX}.wheel_disc", source=src, where=tab,
@@ -172,14 +181,14 @@ def claims(numbers: Mapping[str, float] | None = None) -> list[Claim]:
             recompute=lambda: wheel_ring_bound(n["m_r"], n["R"]),
             compare=_at_most, verdict="reproduced",
             note="No wheel of this mass within this radius can have more inertia than a ring; "
-                 "Table 3's is half of that.",
+                 f"Table 3's is {ring:.2g} of that.",
         ),
         Claim(
             id=f"{PREFIX}.com_in_chassis", source=src, where=tab,
             quantity="centre of mass within the chassis's height: 0 < l <= H",
             published=n["l"], unit="m",
             recompute=lambda: n["H"], compare=_between_zero_and, verdict="reproduced",
-            note="l is under a third of the chassis's height: the motors and battery sit low.",
+            note=f"l is {height:.2f} of the chassis's height: the motors and battery sit low.",
         ),
         Claim(
             id=f"{PREFIX}.pole_pendulum_bound", source=src, where="Eq. (64)",

@@ -39,11 +39,12 @@ from typing import Any
 import anywidget
 import traitlets
 
-from coursekit import validators
+from coursekit.design import rootlocus
 from coursekit.views import explorer_web
+from coursekit.views.explorer_web import check_param, plant_by_id
 from coursekit.views.live import live_kernel
 
-__all__ = ["ESM_PATH", "PARAMS", "STATIC_URL", "RootLocusExplorer", "StaticExplorer", "check_param",
+__all__ = ["ESM_PATH", "PARAMS", "STATIC_URL", "RootLocusExplorer", "StaticExplorer",
            "explorer", "explorer_html", "start_values"]
 
 #: The browser module (ES module) both hosts run.
@@ -57,33 +58,6 @@ PARAMS = explorer_web.PARAMS
 
 def _plants() -> list[dict[str, Any]]:
     return explorer_web.plants_data()
-
-
-def _plant(plants: list[dict[str, Any]], plant_id: str | None) -> dict[str, Any]:
-    """The plant dict with ``id == plant_id`` (the first plant for ``None``)."""
-    if not plants:
-        raise ValueError("plants must list at least one plant version, got none")
-    if plant_id is None:
-        return plants[0]
-    ids = [p["id"] for p in plants]
-    validators.choice("plant_id", plant_id, ids)
-    return plants[ids.index(plant_id)]
-
-
-def check_param(name: str, value: object) -> float:
-    """``value`` as a valid float for the explorer's parameter ``name`` (else ValueError naming it).
-
-    The rules the page applies to a typed value: every parameter is a finite number, the
-    sample time and the settling time are positive, the overshoot lies in (0, 100) %.
-    The zeros and the gain may take any sign, and ``gain = 0`` is allowed (the page says
-    that there is then no feedback, as :func:`coursekit.design.explorer.update` flags it).
-    """
-    v = validators.finite_number(name, value)
-    if name in ("settling_time", "sample_time"):
-        validators.positive(name, v)
-    if name == "overshoot_pct" and not 0.0 < v < 100.0:
-        raise ValueError(f"overshoot_pct must lie strictly between 0 and 100 (%), got {v}")
-    return v
 
 
 def start_values(plant: dict[str, Any], values: dict[str, Any]) -> dict[str, float]:
@@ -127,17 +101,17 @@ class RootLocusExplorer(anywidget.AnyWidget):
 
     def __init__(self, plant_id: str | None = None, **values: Any) -> None:
         plants = _plants()
-        plant = _plant(plants, plant_id)
+        plant = plant_by_id(plants, plant_id)
         super().__init__(plants=plants, plant_id=plant["id"], **start_values(plant, values))
 
     @traitlets.validate("plant_id")
     def _check_plant_id(self, proposal: Any) -> str:
-        return str(_plant(self.plants, proposal["value"])["id"])
+        return str(plant_by_id(self.plants, proposal["value"])["id"])
 
     @property
     def plant(self) -> dict[str, Any]:
         """The current plant version's data (one dict of :func:`~coursekit.views.explorer_web.plants_data`)."""
-        return _plant(self.plants, self.plant_id)
+        return plant_by_id(self.plants, self.plant_id)
 
     def params(self) -> dict[str, float]:
         """The current zeros, gain, requirements and sample time (``explorer(plant_id, **w.params())`` starts there)."""
@@ -151,8 +125,7 @@ class RootLocusExplorer(anywidget.AnyWidget):
 
     def pid_gains(self) -> tuple[float, float, float]:
         """``(Kp, Ki, Kd)`` of ``C(s) = K (s + z_PD)(s + z_PI)/s`` at the current position."""
-        k, a, b = self.gain, self.pd_zero, self.pi_zero
-        return k * (a + b), k * a * b, k
+        return rootlocus.pid_gains(self.pd_zero, self.pi_zero, self.gain)
 
     def reference(self) -> dict[str, Any]:
         """What the page shows now, computed by Python (:func:`coursekit.views.explorer_web.reference`)."""
@@ -160,7 +133,7 @@ class RootLocusExplorer(anywidget.AnyWidget):
 
     def reset(self, plant_id: str | None = None) -> None:
         """Back to the starting design of ``plant_id`` (default: the current plant)."""
-        plant = _plant(self.plants, plant_id or self.plant_id)
+        plant = plant_by_id(self.plants, plant_id or self.plant_id)
         with self.hold_sync():  # one message to the page, with every trait
             self.plant_id = plant["id"]
             for k in PARAMS:
@@ -194,7 +167,7 @@ def explorer_html(plant_id: str | None = None, *, url: str = STATIC_URL, **value
     where the page imports the module from.
     """
     state = explorer_web.static_state(plant_id)
-    plant = _plant(state["plants"], state["plant_id"])
+    plant = plant_by_id(state["plants"], state["plant_id"])
     state.update(start_values(plant, values))
     pid = html.escape(str(plant["id"]), quote=True)
     label = html.escape(f"root-locus explorer: {plant.get('label', plant['id'])}", quote=True)
@@ -210,7 +183,7 @@ class StaticExplorer:
     """The explorer for a page without a kernel: its ``_repr_html_`` is :func:`explorer_html`."""
 
     def __init__(self, plant_id: str | None = None, **values: Any) -> None:
-        plant = _plant(_plants(), plant_id)
+        plant = plant_by_id(_plants(), plant_id)
         self.plant_id = str(plant["id"])
         self.values = {k: check_param(k, v) for k, v in values.items()}
         start_values(plant, self.values)  # refuses unknown names

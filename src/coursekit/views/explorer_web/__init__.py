@@ -41,8 +41,8 @@ from coursekit.design import explorer
 from coursekit.numerics import siso_polynomials
 from coursekit.plants import LinearModel
 
-__all__ = ["EXPLORER_JS", "PARAMS", "TRAITS", "plant_data", "plants_data", "reference",
-           "sampled_loop", "static_state"]
+__all__ = ["EXPLORER_JS", "PARAMS", "TRAITS", "check_param", "plant_by_id", "plant_data", "plants_data",
+           "reference", "sampled_loop", "static_state"]
 
 #: The ES module (no imports, no build step).
 EXPLORER_JS = Path(__file__).with_name("explorer.js")
@@ -87,15 +87,38 @@ def plants_data() -> list[dict[str, Any]]:
     return [plant_data(m) for m in explorer.models()]
 
 
+def plant_by_id(plants: list[dict[str, Any]], plant_id: str | None) -> dict[str, Any]:
+    """The plant dict of ``plants`` whose ``id`` is ``plant_id`` (the first for ``None``)."""
+    if not plants:
+        raise ValueError("plants must list at least one plant version, got none")
+    if plant_id is None:
+        return plants[0]
+    ids = [p["id"] for p in plants]
+    validators.choice("plant_id", plant_id, ids)
+    return plants[ids.index(plant_id)]
+
+
+def check_param(name: str, value: object) -> float:
+    """``value`` as a valid float for the explorer's parameter ``name`` (else ValueError naming it).
+
+    The rules the page applies to a typed value: every parameter is a finite number, the
+    sample time and the settling time are positive, the overshoot lies in (0, 100) %.
+    The zeros and the gain may take any sign, and ``gain = 0`` is allowed (the page says
+    that there is then no feedback, as :func:`coursekit.design.explorer.update` flags it).
+    """
+    v = validators.finite_number(name, value)
+    if name in ("settling_time", "sample_time"):
+        validators.positive(name, v)
+    if name == "overshoot_pct" and not 0.0 < v < 100.0:
+        raise ValueError(f"overshoot_pct must lie strictly between 0 and 100 (%), got {v}")
+    return v
+
+
 def static_state(plant_id: str | None = None) -> dict[str, Any]:
     """The JSON ``mountStatic`` reads: every plant, the chosen one (default: the first) and its starting traits."""
     plants = plants_data()
-    ids = [p["id"] for p in plants]
-    pid = ids[0] if plant_id is None else plant_id
-    if pid not in ids:
-        raise ValueError(f"plant_id must be one of {ids}, got {plant_id!r}")
-    chosen = plants[ids.index(pid)]
-    return {"plants": plants, "plant_id": pid,
+    chosen = plant_by_id(plants, plant_id)
+    return {"plants": plants, "plant_id": chosen["id"],
             **{k: chosen["defaults"][k] for k in PARAMS}, "message": ""}
 
 
@@ -119,8 +142,7 @@ def _params(plant: dict[str, Any], params: dict[str, Any]) -> dict[str, float]:
     for name in PARAMS:
         if name not in params:
             raise ValueError(f"{name} is missing from params")
-        out[name] = validators.finite_number(name, params[name])
-    validators.sample_time(out["sample_time"])
+        out[name] = check_param(name, params[name])
     t_final = params.get("t_final", plant.get("defaults", {}).get("t_final"))
     out["t_final"] = validators.positive("t_final", validators.finite_number("t_final", t_final))
     if out["sample_time"] > out["t_final"]:
