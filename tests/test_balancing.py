@@ -162,6 +162,35 @@ def test_margins_read_from_the_frequency_response() -> None:
         bl.loop_at_input("no such design")
 
 
+@pytest.mark.parametrize("design", ["root-locus redesign", "firmware gains"])
+def test_the_continuous_gain_may_not_drop_below_the_dc_limit(design: str) -> None:
+    """After the integrator cancels the plant's zero at s = 0, the closed loop's constant term is
+    D(0) + k N(0) for a gain factor k: below k = -D(0)/N(0) the loop is unstable. The table used
+    to say "none" there (no lower limit)."""
+    L = control.minreal(bl.loop_at_input(design, None), tol=1e-9, verbose=False)
+    num, den = (np.ravel(c) for c in (L.num[0][0], L.den[0][0]))
+    k_dc = -den[-1] / num[-1]
+    assert 0.0 < k_dc < 1.0
+    m = bl.margins(design, None)
+    assert m.lower_gain_margin == pytest.approx(k_dc, rel=1e-6)
+    assert math.isinf(m.upper_gain_margin)
+    poles = lambda k: control.poles(control.feedback(k * L, 1))  # noqa: E731
+    assert np.all(poles(1.02 * k_dc).real < 0) and np.any(poles(0.98 * k_dc).real > 0)
+    if design == "root-locus redesign":
+        assert m.lower_gain_margin == pytest.approx(0.150, abs=5e-4)    # issue 20's reading
+        assert bl.margins(design).lower_gain_margin == pytest.approx(0.1506, abs=5e-4)   # sampled at 5 ms
+
+
+def test_margins_table_writes_none_only_where_nothing_limits() -> None:
+    from coursekit.views.figures.balancing import margins_table
+
+    rows = {n: (bl.margins(n, None), bl.margins(n)) for n in ("root-locus redesign", "LQR")}
+    table = margins_table(rows)
+    rl_row, lqr_row = table.rows
+    assert rl_row[1] == "0.150" and rl_row[2] == "none"        # drops to 0.150; no upper limit
+    assert lqr_row[1] != "none"
+
+
 def test_lqr_can_be_told_to_drive() -> None:
     law = bq.lqr_law(Units(8))
     law.speed_reference = 5.0                               # rad/s of wheel, relative to the chassis
@@ -183,3 +212,32 @@ def test_what_chapter_4_states_about_sampled_loops() -> None:
         for T in (0.001, 0.005, 0.02):
             assert float(np.ravel(loop_poles(ROBOT.transfer_function(version), gains, T).radius)[0]) > 1.0
     assert bl.rootlocus_design()[1].stable
+
+
+def _lqr_noise_run(perturb: bool) -> np.ndarray:
+    """The chapter's noisy LQR run (1/8 step, seed 1), with every matrix of the law moved by one ulp
+    when ``perturb``: what another processor's LAPACK may give."""
+    law = bq.lqr_law(Units(8))
+    if perturb:
+        ulp = lambda a: np.nextafter(a, np.inf)  # noqa: E731
+        law = StateFeedbackLaw(ulp(law.A), ulp(law.B), law.C, ulp(law.K), ulp(law.L), Units(8), T)
+    out = run(Scenario(3.0, 0.0), Hardware(microstep=8, noise=True, bias=True, seed=1),
+              bl.options_for("LQR"), law=law)
+    return np.asarray(out.command)
+
+
+def test_a_state_feedback_run_is_the_same_on_every_machine() -> None:
+    """A one-ulp difference in the design's matrices (LAPACK's last bits differ between processors)
+    gives the same run, bit for bit: the law keeps 10 significant digits and sums in a fixed order.
+    Without that, chapter 8's command noise for LQR read 0.72 on one machine and 0.40 on another."""
+    a, b = _lqr_noise_run(False), _lqr_noise_run(True)
+    assert a.size > 100 and np.array_equal(a, b)
+
+
+def test_state_feedback_law_keeps_ten_significant_digits_and_sums_in_order() -> None:
+    from coursekit.sim import laws
+
+    assert laws._kept(np.array([1.23456789012345, -4.84e-06, 0.0]))[0] == 1.234567890
+    assert laws._kept([1.000526])[0] == 1.000526                     # short decimals unchanged
+    assert laws._dot([1e16, 1.0, -1e16], [1.0, 1.0, 1.0]) == 0.0     # left to right, as the C loop
+    assert math.isinf(laws._kept([math.inf])[0])

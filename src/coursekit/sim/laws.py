@@ -129,6 +129,29 @@ class PIDLaw:
         return self.units.to_speed(self.output(self.reference - self.units.tilt(fw)))
 
 
+#: Significant digits a state-feedback law keeps of its matrices. A design's matrices come from
+#: LAPACK (Riccati equations, matrix exponentials), whose last bits differ between processors;
+#: a twin run with sensor noise and step quantization turns a one-ulp difference into a
+#: different run, so the law keeps them to this many digits (far below any tolerance of the
+#: design, far above the machines' differences) and the run is the same on every machine.
+KEPT_DIGITS = 10
+
+
+def _kept(a: Any) -> np.ndarray:
+    """``a`` as floats rounded to :data:`KEPT_DIGITS` significant digits (non-finite ones unchanged)."""
+    arr = np.asarray(a, dtype=float)
+    flat = [float(f"{v:.{KEPT_DIGITS}g}") if math.isfinite(v) else v for v in arr.reshape(-1).tolist()]
+    return np.array(flat, dtype=float).reshape(arr.shape)
+
+
+def _dot(row: list[float], vec: list[float]) -> float:
+    """``sum(row[j] * vec[j])`` from ``j = 0`` up, as the firmware's C loop adds them."""
+    s = 0.0
+    for a, b in zip(row, vec):
+        s += a * b
+    return s
+
+
 @dataclass
 class StateFeedbackLaw:
     """Discrete state feedback with a steady-state estimator, in the thesis's loop. See the module docstring.
@@ -159,11 +182,11 @@ class StateFeedbackLaw:
     _fresh: bool = field(default=True, init=False)
 
     def __post_init__(self) -> None:
-        self.A = np.asarray(self.A, dtype=float)
-        self.B = np.asarray(self.B, dtype=float).reshape(-1)
-        self.C = np.atleast_2d(np.asarray(self.C, dtype=float))
-        self.K = np.asarray(self.K, dtype=float).reshape(-1)
-        self.L = np.asarray(self.L, dtype=float).reshape(self.A.shape[0], -1)
+        self.A = _kept(self.A)
+        self.B = _kept(self.B).reshape(-1)
+        self.C = np.atleast_2d(_kept(self.C))
+        self.K = _kept(self.K).reshape(-1)
+        self.L = _kept(self.L).reshape(self.A.shape[0], -1)
         n = self.A.shape[0]
         if self.A.shape != (n, n) or self.B.shape != (n,) or self.K.shape != (n,) or self.C.shape[1] != n \
                 or self.L.shape != (n, self.C.shape[0]):
@@ -177,6 +200,8 @@ class StateFeedbackLaw:
         self.reference = np.zeros(n) if self.reference is None else np.asarray(self.reference, dtype=float)
         self._x = np.zeros(n)
         self._ref = self.reference.copy()
+        self._A, self._B, self._C = self.A.tolist(), self.B.tolist(), self.C.tolist()
+        self._L, self._K = self.L.tolist(), self.K.tolist()
 
     def measure(self, fw: Any) -> np.ndarray:
         """``y``: the tilt, the tilt rate and the wheel angle, as many as ``C`` has rows (in that order)."""
@@ -200,14 +225,21 @@ class StateFeedbackLaw:
             self._fresh = False
         self._u = (w_now - self._w) / self.sample_time     # the acceleration the motors realized
         self._w = w_now
-        prior = self.A @ self._x + self.B * self._u
+        # The products are summed term by term in the firmware's order (law_state_feedback.cpp),
+        # not by numpy's BLAS, whose order (and use of FMA) depends on the processor.
+        x, A, B, C, L = self._x.tolist(), self._A, self._B, self._C, self._L
+        prior = [_dot(A[i], x) + B[i] * self._u for i in range(len(x))]
         prior[3] = w_now                                   # the wheel rate is known exactly
-        self._x = prior + self.L @ (self.measure(fw) - self.C @ prior)
-        self._x[3] = w_now
+        measured = self.measure(fw).tolist()
+        innovation = [measured[r] - _dot(C[r], prior) for r in range(len(C))]
+        x = [prior[i] + _dot(L[i], innovation) for i in range(len(x))]
+        x[3] = w_now
+        self._x = np.array(x)
         if self.speed_reference:
             self._ref[2] += self.speed_reference * self.sample_time
             self._ref[3] = self.speed_reference
-        accel = -float(self.K @ (self._x - self._ref))
+        ref = self._ref.tolist()
+        accel = -_dot(self._K, [xi - ri for xi, ri in zip(x, ref)])
         return self.units.to_speed(w_now + accel * self.sample_time)
 
 
