@@ -58,7 +58,10 @@ JUPYTER = ROOT / ".venv" / "bin" / "jupyter"
 CHROMIUM = "/usr/bin/chromium"
 SAMPLES = 60
 QUIET_MS = 80          # a move's redraw is over when nothing is drawn for this long
-MOVE_TIMEOUT_MS = 5000
+MOVE_TIMEOUT_MS = 5000   # a move with no redraw by then counts as not redrawn (the benchmark's figure)
+#: How long a Lab step may take before the step is reported as failed (a deadline for a
+#: condition, never a wait: every step returns as soon as its condition holds).
+STEP_DEADLINE_MS = 180_000
 BASELINE_CELL = """\
 import ipywidgets as widgets
 _bench_slider = widgets.FloatSlider(value=0.0, min=-1000.0, max=1000.0, step=1.0, description="baseline")
@@ -151,7 +154,7 @@ def jupyter_lab(notebook: Path = NOTEBOOK) -> Iterator[tuple[str, str]]:
     proc = subprocess.Popen(cmd, cwd=work, env=env, stdout=log, stderr=subprocess.STDOUT)
     base = f"http://127.0.0.1:{port}"
     try:
-        deadline = time.monotonic() + 90
+        deadline = time.monotonic() + STEP_DEADLINE_MS / 1000
         while True:
             if proc.poll() is not None:
                 raise RuntimeError(f"JupyterLab exited ({proc.returncode}): {(tmp / 'lab.log').read_text()[-2000:]}")
@@ -160,7 +163,7 @@ def jupyter_lab(notebook: Path = NOTEBOOK) -> Iterator[tuple[str, str]]:
                     break
             except OSError:
                 if time.monotonic() > deadline:
-                    raise RuntimeError("JupyterLab did not start within 90 s") from None
+                    raise RuntimeError(f"JupyterLab did not start within {STEP_DEADLINE_MS / 1000:.0f} s") from None
                 time.sleep(0.5)
         yield f"{base}/lab/tree/{notebook.name}?token={token}", notebook.name
     finally:
@@ -188,28 +191,52 @@ async (pattern) => {
     nb.activeCellIndex = i;
     await app.commands.execute("notebook:run-cell");
   }
-  target[0].node.querySelector(".jp-Cell-outputArea, .jp-OutputArea").setAttribute("data-bench", "explorer");
   return target[1];
 }
 """
 
 _ADD_CELL = r"""
-async ([source, mark]) => {
+async ([source]) => {
   const app = window.jupyterapp;
   const nb = app.shell.currentWidget.content;
   const n = nb.model.cells.length;
   nb.model.sharedModel.insertCell(n, {cell_type: "code", source});
   nb.activeCellIndex = n;
   await app.commands.execute("notebook:run-cell");
-  nb.widgets[n].node.querySelector(".jp-Cell-outputArea, .jp-OutputArea").setAttribute("data-bench", mark);
   return n;
 }
 """
 
+# JupyterLab 4 renders a notebook's cells lazily (windowing): the widget of cell ``index``
+# may have no DOM yet, or none in the page, right after it was inserted or run. This
+# predicate scrolls the notebook to the cell until its output area is in the document, then
+# marks it ``data-bench=mark`` and returns true; page.wait_for_function repeats it until then.
+_MARK_OUTPUT = r"""
+([index, mark]) => {
+  const nb = window.jupyterapp.shell.currentWidget.content;
+  const cell = nb.widgets[index];
+  const area = cell && cell.node.isConnected
+    && cell.node.querySelector(".jp-Cell-outputArea, .jp-OutputArea");
+  if (area) {
+    area.setAttribute("data-bench", mark);
+    return true;
+  }
+  if (cell && typeof nb.scrollToItem === "function") nb.scrollToItem(index, "center");
+  return false;
+}
+"""
 
-def run_cell(page: Any, source: str, mark: str) -> None:
-    """Add a code cell at the end of the notebook and run it; its output area gets ``data-bench=mark``."""
-    page.evaluate(_ADD_CELL, [source, mark])
+def mark_output(page: Any, index: int, mark: str) -> None:
+    """Wait until cell ``index``'s output area is in the page, and mark it ``data-bench=mark``."""
+    page.wait_for_function(_MARK_OUTPUT, arg=[index, mark], timeout=STEP_DEADLINE_MS)
+
+
+def run_cell(page: Any, source: str, mark: str) -> int:
+    """Add a code cell at the end of the notebook and run it; once its output area is in the
+    page it gets ``data-bench=mark``. Returns the cell's index."""
+    index = int(page.evaluate(_ADD_CELL, [source]))
+    mark_output(page, index, mark)
+    return index
 
 
 def open_explorer(browser: Any, url: str, *, pattern: str = r"^\s*root_locus_explorer\(",
@@ -219,11 +246,14 @@ def open_explorer(browser: Any, url: str, *, pattern: str = r"^\s*root_locus_exp
     errors: list[str] = []
     page.on("pageerror", lambda e: errors.append(str(e)))
     page._ck_errors = errors  # type: ignore[attr-defined]
-    page.goto(url, wait_until="domcontentloaded", timeout=90_000)
+    page.goto(url, wait_until="domcontentloaded", timeout=STEP_DEADLINE_MS)
     page.wait_for_function("() => window.jupyterapp && window.jupyterapp.shell.currentWidget"
-                           " && window.jupyterapp.shell.currentWidget.sessionContext", timeout=90_000)
-    page.evaluate(_RUN_CELLS, pattern)
-    page.wait_for_selector("[data-bench=explorer] input[type=range]", timeout=90_000, state="attached")
+                           " && window.jupyterapp.shell.currentWidget.sessionContext",
+                           timeout=STEP_DEADLINE_MS)
+    index = int(page.evaluate(_RUN_CELLS, pattern))
+    mark_output(page, index, "explorer")
+    page.wait_for_selector("[data-bench=explorer] input[type=range]", timeout=STEP_DEADLINE_MS,
+                           state="attached")
     page.evaluate(_PROBE)
     return page
 
@@ -328,7 +358,7 @@ def run(samples: int = SAMPLES, headed: bool = False) -> dict[str, Any]:
             plane = summary("explorer, PD zero dragged on the s-plane", drag_zero_moves(page, root, samples))
             own = page.evaluate(_OWN_TIMINGS, root)
             run_cell(page, BASELINE_CELL, "baseline")
-            page.wait_for_selector("[data-bench=baseline] .noUi-handle", timeout=60_000)
+            page.wait_for_selector("[data-bench=baseline] .noUi-handle", timeout=STEP_DEADLINE_MS)
             base = summary("baseline, ipywidgets slider -> kernel -> label",
                            key_moves(page, "[data-bench=baseline]", ".noUi-handle", samples))
             errors = list(page._ck_errors)  # type: ignore[attr-defined]

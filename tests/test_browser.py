@@ -57,8 +57,11 @@ from axe_check import axe_if_installed, failing, run_axe  # noqa: E402
 from conftest import CHROMIUM_ARGS, CHROMIUM_PATH, Chromium, serve_directory  # noqa: E402,F401
 VIEWPORT = {"width": 1280, "height": 900}
 SCREENSHOT_SCALE = 0.75   # device pixels per CSS pixel: the layout is the same
-TIMEOUT_MS = 20_000
-MATHJAX_START_TIMEOUT_MS = 5_000
+#: A deadline for each condition a page step waits for (loaded, typeset, images decoded): the
+#: step returns as soon as its condition holds, so this only bounds how long a broken page
+#: takes to be reported, and it is generous, for a machine busy with other work.
+TIMEOUT_MS = 120_000
+MATHJAX_START_TIMEOUT_MS = TIMEOUT_MS
 
 #: Folders of the HTML output that hold assets, not pages.
 NON_PAGE_DIRS = {"_static", "_sources", "_images", "_downloads"}
@@ -315,13 +318,13 @@ async (timeoutMs) => {
 """
 
 _IMAGES_JS = """
-async () => {
+async (timeoutMs) => {
   const imgs = Array.from(document.images);
   for (const img of imgs) { if (img.loading === 'lazy') img.loading = 'eager'; }
   await Promise.all(imgs.map(img => img.complete ? null : new Promise(done => {
     img.addEventListener('load', done, {once: true});
     img.addEventListener('error', done, {once: true});
-    setTimeout(done, 10000);
+    setTimeout(done, timeoutMs);
   })));
   return imgs.filter(img => !(img.complete && img.naturalWidth > 0))
     .map(img => ({src: img.currentSrc || img.src, attr: img.getAttribute('src') || '',
@@ -403,7 +406,7 @@ def _check_math(page: Any, site: Site, report: PageReport) -> None:
 
 
 def _check_images(page: Any, report: PageReport) -> None:
-    for img in page.evaluate(_IMAGES_JS):
+    for img in page.evaluate(_IMAGES_JS, TIMEOUT_MS):
         report.add("image", f"image did not load: {img['src']} (src={img['attr']!r}, "
                             f"alt={img['alt']!r})")
 
@@ -553,9 +556,14 @@ def _fail_if_problems(reports: list[PageReport]) -> None:
 # --------------------------------------------------------------------------- tests
 
 
-@pytest.mark.parametrize("rel", TOC_PAGES + GENERATED_PAGES)
-def test_page(rel: str, site: Site, chromium: Chromium, built_book: Any,
-              record_property: Any) -> None:
+#: Every page the browser checks, in two halves: this file checks ``PAGES[0::2]`` and
+#: ``tests/test_browser_pages.py`` ``PAGES[1::2]``, so that two pytest-xdist workers share them
+#: (``--dist loadfile`` keeps a file on one worker; one file alone was the run's longest chain).
+PAGES = TOC_PAGES + GENERATED_PAGES
+
+
+def check_one_page(rel: str, site: Site, chromium: Chromium, built_book: Any,
+                   record_property: Any) -> None:
     """No errors, math typeset, images loaded, links and anchors resolve, no serious or
     critical axe-core violation, weight within budget; screenshot."""
     site.require()
@@ -570,6 +578,20 @@ def test_page(rel: str, site: Site, chromium: Chromium, built_book: Any,
     else:
         report.add("weight", "no response was measured")
     _fail_if_problems([report])
+
+
+@pytest.mark.parametrize("rel", PAGES[0::2])
+def test_page(rel: str, site: Site, chromium: Chromium, built_book: Any,
+              record_property: Any) -> None:
+    """:func:`check_one_page` on the first half of the pages."""
+    check_one_page(rel, site, chromium, built_book, record_property)
+
+
+def test_the_two_halves_check_every_page_once() -> None:
+    import test_browser_pages
+
+    halves = PAGES[0::2] + test_browser_pages.SECOND_HALF
+    assert sorted(halves) == sorted(PAGES) and len(halves) == len(set(halves))
 
 
 def test_index_redirects_to_root_page(site: Site, chromium: Chromium) -> None:

@@ -52,7 +52,7 @@ from coursekit.views import explorer_web as ew
 ROOT = Path(__file__).resolve().parent.parent
 SCREENSHOTS = ROOT / "_build" / "screenshots"
 AXE = ROOT / "node_modules" / "axe-core" / "axe.min.js"
-TIMEOUT_MS = 20_000
+TIMEOUT_MS = 120_000   # a deadline for each condition waited for, generous for a busy machine
 POLE_RTOL, METRIC_RTOL = 1e-6, 1e-3
 METRICS = ("overshoot_pct", "settling_time", "steady_state_error", "final_value", "zeta_min",
            "sigma_max")

@@ -309,12 +309,12 @@ w = [o for o in gc.get_objects() if isinstance(o, RootLocusExplorer)][-1]
 print(f"pd_zero={w.pd_zero!r} plant={w.plant_id}")"""
 
 
-@pytest.mark.browser
-def test_lab_runs_the_same_module_live(chromium):
-    """JupyterLab on a copy of chapter 5: the explorer cell shows the widget, key presses and a
-    drag on the s-plane redraw it, Python reads where the zero was dragged to, and a value set in
-    Python moves the page."""
-    browser = _browser(chromium)
+_API = ("(sel) => [...document.querySelectorAll(sel + ' *')].find((e) => e.coursekitExplorer)"
+        ".coursekitExplorer")
+
+
+def _lab_bench() -> Any:
+    """``benchmarks/live_explorer_latency.py``: its JupyterLab and notebook helpers."""
     import importlib.util
 
     spec = importlib.util.spec_from_file_location("live_explorer_latency",
@@ -322,27 +322,55 @@ def test_lab_runs_the_same_module_live(chromium):
     assert spec and spec.loader
     bench = importlib.util.module_from_spec(spec)
     spec.loader.exec_module(bench)
+    return bench
+
+
+@pytest.mark.browser
+def test_lab_runs_the_same_module_live(chromium):
+    """A smoke test of JupyterLab on a copy of chapter 5: the explorer cell shows the widget, a
+    key press and a drag on the s-plane move its PD zero, Python reads where the zero was dragged
+    to, and a value set in Python moves the page. Every step waits for the state it needs (the
+    cell's output area in the page, the widget mounted, a parameter changed), never for a time;
+    how fast a move redraws is measured by the benchmark, not here."""
+    browser = _browser(chromium)
+    bench = _lab_bench()
+    deadline = bench.STEP_DEADLINE_MS
     root = "[data-bench=explorer]"
-    api = "(sel) => [...document.querySelectorAll(sel + ' *')].find((e) => e.coursekitExplorer).coursekitExplorer"
+    param = f"([sel, name]) => ({_API})(sel).params()[name]"
+    changed = f"([sel, name, old]) => ({_API})(sel).params()[name] !== old"
     with bench.jupyter_lab() as (url, _name):
         page = bench.open_explorer(browser, url)
         try:
-            assert page.evaluate(f"(sel) => ({api})(sel).plant().id", root) == "robot-published"
-            moves = bench.key_moves(page, root, "input[type=range]", 6)
-            assert all(m is not None for m in moves), moves        # every key press redrew
-            start = page.evaluate(f"(sel) => ({api})(sel).params().pd_zero", root)
-            drags = bench.drag_zero_moves(page, root, 8)
-            assert all(m is not None for m in drags), drags
-            dragged = page.evaluate(f"(sel) => ({api})(sel).params().pd_zero", root)
+            page.wait_for_function(f"(sel) => !!({_API})(sel)", arg=root, timeout=deadline)
+            assert page.evaluate(f"(sel) => ({_API})(sel).plant().id", root) == "robot-published"
+            # a key press on the PD zero's slider moves the zero
+            before = page.evaluate(param, [root, "pd_zero"])
+            page.locator(f"{root} input[type=range]").first.focus()
+            page.keyboard.press("ArrowRight")
+            page.wait_for_function(changed, arg=[root, "pd_zero", before], timeout=deadline)
+            # a drag of the zero's handle on the s-plane moves it again
+            start = page.evaluate(param, [root, "pd_zero"])
+            at = page.evaluate(bench._ZERO_AT, root)
+            page.mouse.move(float(at["x"]), float(at["y"]))
+            page.mouse.down()
+            page.mouse.move(float(at["x"]) - 12.0, float(at["y"]), steps=3)
+            page.wait_for_function(changed, arg=[root, "pd_zero", start], timeout=deadline)
+            page.mouse.up()
+            dragged = page.evaluate(param, [root, "pd_zero"])
             assert abs(dragged - start) > 1e-3                       # the zero moved on the s-plane
+            # Python reads the dragged value (the page's state reaches the kernel before the cell)
             bench.run_cell(page, _FIND_WIDGET, "python")
             out = page.locator("[data-bench=python] .jp-OutputArea-output").first
-            out.wait_for(timeout=60_000)
+            out.wait_for(timeout=deadline)
+            page.wait_for_function("() => /plant=/.test(document.querySelector("
+                                   "'[data-bench=python] .jp-OutputArea-output').innerText)",
+                                   timeout=deadline)
             text = out.inner_text()
             assert text.startswith("pd_zero=") and "plant=robot-published" in text, text
             assert float(text.split()[0].split("=")[1]) == pytest.approx(dragged, rel=1e-12)
             bench.run_cell(page, "w.gain = 2.5", "set-gain")          # Python moves the page
-            page.wait_for_function(f"(sel) => ({api})(sel).params().gain === 2.5", arg=root, timeout=30_000)
+            page.wait_for_function(f"(sel) => ({_API})(sel).params().gain === 2.5", arg=root,
+                                   timeout=deadline)
             assert page._ck_errors == []
             assert page.locator(f"{root} .ck-explorer-fallback").count() == 0   # the widget, not the embed
             page.locator(root).screenshot(path=str(_screenshot_dir() / "05_explorer_lab.png"))

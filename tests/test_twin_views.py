@@ -309,15 +309,28 @@ def test_animation_plays_in_chromium(chromium, runs, ten_seconds, tmp_path):
         frames = lambda: page.eval_on_selector_all(  # noqa: E731
             ".coursekit-twin-animation", "els => els.map(e => [+e.dataset.frame, +(e.dataset.time || 0)])")
         assert frames() == [[0, 0.0], [0, 0.0]]
-        page.click(f"#{ids[0]}-play")
-        page.wait_for_timeout(1200)
-        (f0, t0), (f1, _) = frames()
-        assert f1 == 0, "the other animation does not move"
-        assert 0.6 < t0 < 2.5, f"plays in about real time: {t0} s of the run after 1.2 s"
+        # Play, and note the page's clock at the click (the same task as the animation's start).
+        clicked = page.evaluate("(id) => { const t = performance.now();"
+                                " document.getElementById(id + '-play').click(); return t; }", ids[0])
+        shown = ("([id, w]) => { const e = document.getElementById(id);"
+                 " return [+(e.dataset.time || 0), (performance.now() - w) / 1000]; }")
+        page.wait_for_function("(id) => +(document.getElementById(id).dataset.time || 0) >= 0.5",
+                               arg=ids[0])
+        t_run, elapsed = page.evaluate(shown, [ids[0], clicked])
+        assert frames()[1][0] == 0, "the other animation does not move"
+        # Real time, however busy the machine: never ahead of the clock, and each frame drawn
+        # shows the run at the clock's time of its drawing, less one sample of the run.
+        assert t_run <= elapsed + 1e-3, f"{t_run} s of the run shown after {elapsed} s"
+        step = float(np.max(np.diff(anim.animation_data(ten_seconds)["t"])))
+        page.wait_for_function("([id, t]) => +document.getElementById(id).dataset.time > t",
+                               arg=[ids[0], t_run])
+        t_next, _ = page.evaluate(shown, [ids[0], clicked])
+        assert t_next >= elapsed - step - 1e-3, f"{t_next} s of the run shown after {elapsed} s"
         page.click(f"#{ids[0]}-play")                  # pause
         paused = frames()[0]
-        page.wait_for_timeout(300)
-        assert frames()[0] == paused
+        page.evaluate("() => new Promise(done => { let k = 0; const f = () => (++k < 5 ?"
+                      " requestAnimationFrame(f) : done()); requestAnimationFrame(f); })")
+        assert frames()[0] == paused, "five frames after the pause it has not moved"
         page.fill(f"#{ids[1]}-slider", "5")            # the slider moves the other one
         page.dispatch_event(f"#{ids[1]}-slider", "input")
         assert frames()[1][0] == 5
