@@ -12,9 +12,13 @@ record says it failed in this run. The book build (the ``built_book`` fixture of
 twice. ``--nbval-lax`` runs (outputs not compared) write nothing.
 
 **Order.** The notebooks run first, longest first, then the long test files that need no
-book (:data:`LEAD_FILES`), then the book and browser tests, then the other unit tests: with pytest-xdist (``make test``:
-``-n auto --dist loadfile``, each notebook's cells in order on one worker and kernel)
-both cores stay busy while the book waits for the notebooks it is built from.
+book (:data:`LEAD_FILES`), then one book test file (:data:`FIRST_BOOK_FILE`: the worker that
+takes it builds the book), then the tests that need no book, and last the tests that need it
+(those whose fixtures include ``built_book``). With pytest-xdist (``make test``: ``-n auto
+--dist loadfile``, a file's tests on one worker, each notebook's cells in order on one kernel)
+both cores stay busy while the book waits for the notebooks it is built from, and while it
+builds; the browser checks of the pages are two files (``tests/test_browser.py`` and
+``tests/test_browser_pages.py``, half the pages each) so that both workers share them.
 
 These hooks are here, at the top of the repository, because pytest applies a conftest's
 hooks only to the tests under its own folder: ``tests/conftest.py`` never sees the items
@@ -138,26 +142,26 @@ def pytest_runtest_makereport(item: pytest.Item, call: pytest.CallInfo) -> Itera
 
 # ----------------------------------------------------------------------------- order
 def _expected_seconds(path: Path) -> float:
-    """How long nbval will take on a notebook: the last recorded time, else a guess."""
+    """How long nbval will take on a notebook (:func:`coursekit.booktools.expected_seconds`)."""
     from coursekit import booktools
 
-    rel = path.resolve().relative_to(BOOK_ROOT).as_posix() if path.resolve().is_relative_to(BOOK_ROOT) else None
-    record = booktools.read_record(BOOK_ROOT, rel) if rel else None
-    if record and isinstance(record.get("seconds"), (int, float)):
-        return float(record["seconds"])
-    try:
-        return len(json.loads(path.read_text(encoding="utf-8"))["cells"]) / 4
-    except (OSError, ValueError, KeyError):
+    resolved = path.resolve()
+    if not resolved.is_relative_to(BOOK_ROOT):
         return 0.0
+    return booktools.expected_seconds(BOOK_ROOT, resolved.relative_to(BOOK_ROOT).as_posix())
 
 
 #: Long test files that need no built book (the explorer's browser test builds its own page):
 #: they run right after the notebooks, while the book waits for the last notebook.
 LEAD_FILES = ("test_notebooks.py", "test_cli.py", "test_explorer_web.py")
+#: The book test file that goes first: whichever worker takes it builds the book, while the other
+#: goes on with the tests that need no book.
+FIRST_BOOK_FILE = "test_book_build.py"
 
 
 def _is_book_test(item: pytest.Item) -> bool:
-    return item.get_closest_marker("book") is not None or item.get_closest_marker("browser") is not None
+    """Whether the test needs the built book (its fixtures include ``built_book``)."""
+    return "built_book" in getattr(item, "fixturenames", ())
 
 
 @pytest.hookimpl(tryfirst=True)
@@ -165,18 +169,63 @@ def pytest_collection_modifyitems(session: pytest.Session, config: pytest.Config
                                   items: list[pytest.Item]) -> None:
     """The order of the module docstring (each notebook's cells keep theirs)."""
     notebooks = [i for i in items if _is_nbval_cell(i)]
-    book = [i for i in items if not _is_nbval_cell(i) and _is_book_test(i)]
-    rest = [i for i in items if not _is_nbval_cell(i) and not _is_book_test(i)]
     expected = {f: _expected_seconds(Path(f)) for f in {str(i.fspath) for i in notebooks}}
     notebooks.sort(key=lambda i: -expected[str(i.fspath)])    # stable: cells keep their order
-    lead = {str(i.fspath) for i in items if not _is_nbval_cell(i)   # long files that need no book
-            and Path(str(i.fspath)).name in LEAD_FILES}
-    first = [i for i in items if str(i.fspath) in lead]
-    items[:] = (notebooks + first + [i for i in book if str(i.fspath) not in lead]
-                + [i for i in rest if str(i.fspath) not in lead])
+    others = [i for i in items if not _is_nbval_cell(i)]
+    name = lambda i: Path(str(i.fspath)).name  # noqa: E731
+    lead = [i for i in others if name(i) in LEAD_FILES]
+    book = [i for i in others if name(i) not in LEAD_FILES and _is_book_test(i)]
+    rest = [i for i in others if name(i) not in LEAD_FILES and not _is_book_test(i)]
+    first_book = [i for i in book if name(i) == FIRST_BOOK_FILE] or book[:1]
+    book = [i for i in book if i not in first_book]
+    items[:] = notebooks + lead + first_book + rest + book
 
 
 def pytest_configure(config: pytest.Config) -> None:
-    # pytest-xdist would otherwise reorder the files by their number of tests
+    # pytest-xdist would otherwise reorder the groups by their number of tests
     if hasattr(config.option, "loadscopereorder"):
         config.option.loadscopereorder = False
+
+
+# ----------------------------------------------------------------------------- cost
+#: Seconds spent per test file (setup, call and teardown of its tests, on whichever worker).
+_FILE_SECONDS: dict[str, float] = {}
+SLOWEST_FILES = 5
+
+
+def pytest_runtest_logreport(report: pytest.TestReport) -> None:
+    path = report.nodeid.split("::", 1)[0]
+    _FILE_SECONDS[path] = _FILE_SECONDS.get(path, 0.0) + float(report.duration or 0.0)
+
+
+def book_waits(root: Path, run: str) -> list[dict[str, Any]]:
+    """The waits for the book recorded in this run (``tests/conftest.py``'s ``built_book``)."""
+    out = []
+    for path in sorted((root / "_build" / "book-waits").glob("*.json")):
+        try:
+            record = json.loads(path.read_text(encoding="utf-8"))
+        except (OSError, ValueError):
+            continue
+        if record.get("run") == run:
+            out.append(record)
+    return out
+
+
+def pytest_terminal_summary(terminalreporter: Any) -> None:
+    """What the run cost: its slowest test files, and the time spent waiting on the book."""
+    if not _FILE_SECONDS:
+        return
+    write = terminalreporter.write_line
+    terminalreporter.section("what this run cost")
+    total = sum(_FILE_SECONDS.values())
+    write(f"the {SLOWEST_FILES} slowest test files (seconds on a worker, of {total:.0f} s in all):")
+    for path, seconds in sorted(_FILE_SECONDS.items(), key=lambda kv: -kv[1])[:SLOWEST_FILES]:
+        write(f"  {seconds:8.1f} s  {path}")
+    waits = book_waits(BOOK_ROOT, TEST_RUN)
+    if not waits:
+        write("waiting on the book build: no test needed the book in this run")
+        return
+    for w in waits:
+        write(f"waiting on the book build ({w['worker']}): {w['nbval_wait_seconds']:.1f} s for nbval's "
+              f"notebooks, then {w['book_wait_seconds']:.1f} s for the build "
+              f"(the build itself took {w['build_seconds']:.1f} s)")

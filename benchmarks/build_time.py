@@ -2,7 +2,7 @@
 
 Usage (from the repository root)::
 
-    .venv/bin/python benchmarks/build_time.py [--worktree] [--uncached-baseline] [--keep DIR]
+    .venv/bin/python benchmarks/build_time.py [--worktree] [--uncached-baseline] [--load N] [--keep DIR]
 
 In one run, in a fresh copy of the repository (``git clone`` of the committed state; with
 ``--worktree``, the working tree's tracked and untracked-but-not-ignored files instead),
@@ -16,6 +16,10 @@ copy's ``src`` so its kernels import the copy's coursekit):
    starts empty and fills as the notebooks run, as it would for a new user);
 2. **make book**, clean: ``_build`` removed first;
 3. **make test**, clean: ``_build`` removed first (as CI runs it, in a fresh clone).
+
+With ``--load N``, ``N`` CPU-bound processes (``benchmarks/loadgen.py``) run beside all three
+steps, baseline included, so that the ratios are those of a busy machine; they stop when
+the benchmark ends.
 
 With ``--uncached-baseline`` the baseline is also run with ``COURSEKIT_NO_CACHE=1``, to
 show what the SymPy disk cache saves (for information; the ratios use the cached one).
@@ -123,6 +127,8 @@ def main(argv: list[str] | None = None) -> int:
                              "instead of cloning the committed state")
     parser.add_argument("--uncached-baseline", action="store_true",
                         help="also time the baseline with the SymPy disk cache off")
+    parser.add_argument("--load", type=int, default=0, metavar="N",
+                        help="run N CPU-bound processes beside every step (default 0: a quiet machine)")
     parser.add_argument("--keep", type=Path, default=None,
                         help="do the work in this folder and keep it (default: a temporary one)")
     args = parser.parse_args(argv)
@@ -134,10 +140,15 @@ def main(argv: list[str] | None = None) -> int:
     scratch.mkdir(exist_ok=True)
     logs.mkdir(exist_ok=True)
     make = ["make", "-o", ".venv/.installed", "-o", "node_modules/.package-lock.json"]
+    sys.path.insert(0, str(Path(__file__).resolve().parent))
+    from loadgen import cpu_load
+
+    load = cpu_load(args.load, 4 * 3600.0)
+    load.__enter__()
     try:
         fresh_copy(copy, args.worktree)
         print(f"fresh copy of {REPO} in {copy} ({'working tree' if args.worktree else 'git clone'}); "
-              f"{os.cpu_count()} cores", flush=True)
+              f"{os.cpu_count()} cores; {args.load} CPU-bound process(es) beside it", flush=True)
         env = environment(copy)
         base, per_notebook = baseline(copy, scratch, env, logs, "baseline")
         uncached = None
@@ -151,6 +162,7 @@ def main(argv: list[str] | None = None) -> int:
         clean(copy)
         test = run("make test (clean)", [*make, "test"], copy, env, logs / "make-test.log")
     finally:
+        load.__exit__(None, None, None)
         if args.keep is None:
             shutil.rmtree(work, ignore_errors=True)
 

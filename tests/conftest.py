@@ -141,14 +141,32 @@ def _wait_for_nbval(session: pytest.Session) -> None:
             time.sleep(0.5)
 
 
+#: Where each process that needed the book records how long it waited for it (read by the
+#: summary at the end of the run, ``conftest.py``'s ``pytest_terminal_summary``).
+BOOK_WAITS_DIR = ROOT / "_build" / "book-waits"
+
+
+def _record_book_wait(nbval_wait: float, book_wait: float, build: BookBuild) -> None:
+    run = os.environ.get("COURSEKIT_TEST_RUN", "")
+    worker = os.environ.get("PYTEST_XDIST_WORKER", "main")
+    BOOK_WAITS_DIR.mkdir(parents=True, exist_ok=True)
+    record = {"run": run, "worker": worker, "nbval_wait_seconds": round(nbval_wait, 2),
+              "book_wait_seconds": round(book_wait, 2), "build_seconds": round(build.seconds, 2)}
+    (BOOK_WAITS_DIR / f"{worker}.json").write_text(json.dumps(record), encoding="utf-8")
+
+
 @pytest.fixture(scope="session")
 def built_book(request: pytest.FixtureRequest) -> BookBuild:
     output = Path(os.environ.get("COURSEKIT_BOOK_OUTPUT", ROOT)).resolve()
     html_dir = output / "_build" / "html"
     if os.environ.get("COURSEKIT_REUSE_BUILD") == "1" and (html_dir / "index.html").is_file():
         return BookBuild(output, html_dir, None, "", 0.0, reused=True)
+    start = time.perf_counter()
     _wait_for_nbval(request.session)
-    return _build_once_per_run(output)
+    waited = time.perf_counter()
+    build = _build_once_per_run(output)
+    _record_book_wait(waited - start, time.perf_counter() - waited, build)
+    return build
 
 
 # --------------------------------------------------------------- headless Chromium

@@ -329,8 +329,8 @@ class TestClaimValidation:
 
 class TestSources:
     def test_book_sources(self) -> None:
-        assert SOURCES == ("cintra2021", "teles2019")
-        assert tuple(registered_sources())[:2] == SOURCES
+        assert SOURCES == ("cintra2021", "teles2019", "course2026")
+        assert tuple(registered_sources())[:3] == SOURCES
         for key in SOURCES:
             assert make_claim(source=key).source == key
 
@@ -342,9 +342,9 @@ class TestSources:
         reg = Registry([make_claim(), c])
         assert reg.select(source=key) == [c]
         assert [r.claim.id for r in audit_table(source=key, registry=reg).results] == ["cart.eq1.mass"]
-        # registering it again with the same citation is harmless; the book's sources stay two
+        # registering it again with the same citation is harmless; the book's sources stay three
         assert register_source(key, "A made-up cart-pole report, for the tests") == key
-        assert SOURCES == ("cintra2021", "teles2019")
+        assert SOURCES == ("cintra2021", "teles2019", "course2026")
 
     def test_unregistered_source_is_refused(self) -> None:
         with pytest.raises(ValueError, match="source") as excinfo:
@@ -922,3 +922,76 @@ class TestDefaultRegistry:
         assert t.summary().startswith(f"{n} claims: ")
         for verdict in VERDICTS:
             assert counts[verdict] == sum(c.verdict == verdict for c in registry)
+
+
+# --------------------------------------------------------------------------
+# The shared store of evaluated claims (coursekit.claimsets.registry)
+# --------------------------------------------------------------------------
+
+
+class TestResultStore:
+    def _counting(self, value=1.0):
+        calls = []
+
+        def recompute():
+            calls.append(1)
+            return value
+        return calls, recompute
+
+    def test_a_second_process_reads_instead_of_computing(self, tmp_path) -> None:
+        calls, recompute = self._counting()
+        first = Registry([make_claim(recompute=recompute)], store=registry_mod.DiskResultStore(tmp_path, "k"))
+        r1 = first.evaluate()[0]
+        # a new store on the same folder is what another process sees
+        second = Registry([make_claim(recompute=recompute)], store=registry_mod.DiskResultStore(tmp_path, "k"))
+        r2 = second.evaluate()[0]
+        assert calls == [1]
+        assert r2.as_dict() == r1.as_dict() and r2.computed_verdict == "reproduced"
+
+    def test_another_key_or_claim_computes_again(self, tmp_path) -> None:
+        calls, recompute = self._counting()
+        Registry([make_claim(recompute=recompute)], store=registry_mod.DiskResultStore(tmp_path, "k")).evaluate()
+        Registry([make_claim(recompute=recompute)], store=registry_mod.DiskResultStore(tmp_path, "k2")).evaluate()
+        assert calls == [1, 1]
+
+    def test_a_failed_recomputation_is_not_stored(self, tmp_path) -> None:
+        def boom():
+            raise RuntimeError("no")
+        store = registry_mod.DiskResultStore(tmp_path, "k")
+        assert Registry([make_claim(recompute=boom)], store=store).evaluate()[0].computed_verdict == "error"
+        assert not list(tmp_path.rglob("*.pickle"))
+        calls, recompute = self._counting()
+        assert Registry([make_claim(recompute=recompute)], store=store).evaluate()[0].agrees
+        assert calls == [1]
+
+    def test_a_damaged_entry_is_computed_again(self, tmp_path) -> None:
+        calls, recompute = self._counting()
+        store = registry_mod.DiskResultStore(tmp_path, "k")
+        Registry([make_claim(recompute=recompute)], store=store).evaluate()
+        (entry,) = tmp_path.rglob("*.pickle")
+        entry.write_bytes(b"not a pickle")
+        Registry([make_claim(recompute=recompute)], store=registry_mod.DiskResultStore(tmp_path, "k")).evaluate()
+        assert calls == [1, 1]
+
+    def test_the_key_follows_the_code_and_the_libraries(self) -> None:
+        import control
+        import numpy
+
+        from coursekit.models.diskcache import source_fingerprint
+
+        key = registry_mod.results_key()
+        assert source_fingerprint("coursekit.claimsets.registry") in key
+        assert f"numpy {numpy.__version__}" in key and f"control {control.__version__}" in key
+
+    def test_no_cache_means_no_store(self, monkeypatch) -> None:
+        monkeypatch.setenv("COURSEKIT_NO_CACHE", "1")
+        assert registry_mod._store() is None
+
+    def test_every_stored_result_is_what_a_fresh_evaluation_gives(self, results) -> None:
+        """The registry's results (read from the store when another process computed them)
+        are those of the claims computed here again, for a sample across the chapters."""
+        ids = sorted(results)[:: max(1, len(results) // 25)]
+        for cid in ids:
+            fresh = results[cid].claim.evaluate()
+            assert fresh.computed_verdict == results[cid].computed_verdict, cid
+            assert strict_json(fresh.as_dict()) == strict_json(results[cid].as_dict()), cid

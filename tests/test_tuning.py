@@ -495,6 +495,8 @@ def test_robustness_rows_are_the_course_designs_on_the_identified_plant() -> Non
     for d, c in zip(course, cases):
         T = closed_loop_for(d.law, G_id)
         assert c.identified.poles == pytest.approx(tuple(complex(p) for p in control.poles(T)))
-        info = control.step_info(T, T=np.linspace(0.0, 100.0, 200001))
+        # python-control's metrics on a grid of 0.5 ms, long enough to see the response settle
+        horizon = max(10.0, 2.5 * c.identified.settling_time)
+        info = control.step_info(T, T=np.linspace(0.0, horizon, int(round(horizon / 5e-4)) + 1))
         assert c.identified.overshoot_pct == pytest.approx(info["Overshoot"], abs=1e-3)
         assert c.identified.settling_time == pytest.approx(info["SettlingTime"], abs=2e-3)

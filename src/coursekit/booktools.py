@@ -26,12 +26,14 @@ the repository's only in its execution settings (the staged ``.ipynb`` files are
 excluded from execution); Then,
 in this process, ``jupyter-book build <stage> -n -W --keep-going --all --path-output
 <output>``: the HTML lands in ``<output>/_build/html``, and every warning, a cell's
-stderr output included, is an error. Last, :func:`ship_wheel` builds the ``coursekit``
-wheel into ``_build/html/_static/wheels/`` (the students page links it).
+stderr output included, is an error. Meanwhile, :func:`build_wheel` builds the ``coursekit``
+wheel in a subprocess (on the core Sphinx leaves free); it is copied into
+``_build/html/_static/wheels/`` (the students page links it) once the build has passed.
 
 ``python -m coursekit.booktools build [--root DIR] [--output DIR] [--jobs N]``
 ``python -m coursekit.booktools execute [--root DIR] [--jobs N] [--force] [PATH ...]``
 ``python -m coursekit.booktools status [--root DIR]``
+``python -m coursekit.booktools hints [--root DIR]`` (rewrite the scheduling hints, :data:`HINTS_FILE`)
 
 Exit status: 0 on success; 1 when a document fails to execute or the build fails.
 
@@ -60,8 +62,9 @@ from pathlib import Path
 from typing import Any
 
 __all__ = ["ExecutionResult", "build", "environment_key", "executable_documents",
-           "execute_documents", "executed_path", "is_fresh", "read_record", "remove_executed",
-           "ship_wheel", "stage", "write_executed"]
+           "execute_documents", "executed_path", "expected_seconds", "is_fresh", "read_hints",
+           "read_record", "remove_executed", "build_wheel", "ship_wheel", "stage", "write_executed",
+           "write_hints"]
 
 EXECUTED_DIR = Path("_build") / "executed"
 STAGE_DIR = Path("_build") / "stage"
@@ -71,6 +74,11 @@ DOCUMENT_SUFFIXES = (".md", ".ipynb", ".rst")
 ALWAYS_EXCLUDED = ("_build", "_build/**")
 DEFAULT_TIMEOUT = 300
 WHEELS_DIR = Path("_static") / "wheels"   # inside the built HTML
+#: Scheduling hints, committed: the seconds each executable document took when last measured
+#: (``python -m coursekit.booktools hints`` rewrites it from the last run's records). Only the
+#: order of the work depends on it (longest first, so that no core idles at the end); on a
+#: fresh clone there are no records yet, and the number of cells is a poor guess.
+HINTS_FILE = Path("notebooks") / "execution_seconds.json"
 
 
 # ---------------------------------------------------------------------- configuration
@@ -280,11 +288,39 @@ def _execute_one(root: Path, rel: str, timeout: int) -> ExecutionResult:
     return ExecutionResult(rel, seconds)
 
 
-def _expected_seconds(root: Path, rel: str) -> float:
-    """For ordering the work, longest first: the last recorded time, else a guess."""
+def read_hints(root: Path) -> dict[str, float]:
+    """:data:`HINTS_FILE`: the seconds each document took when last measured ({} without it)."""
+    try:
+        data = json.loads((Path(root) / HINTS_FILE).read_text(encoding="utf-8"))
+    except (OSError, ValueError):
+        return {}
+    return {k: float(v) for k, v in data.items() if isinstance(v, (int, float))} if isinstance(data, dict) else {}
+
+
+def write_hints(root: Path) -> Path:
+    """Write :data:`HINTS_FILE` from the executed copies' records (each document's last time,
+    to the second; a document with no record keeps its old hint). Returns its path."""
+    root = Path(root).resolve()
+    hints = read_hints(root)
+    for rel in executable_documents(root):
+        record = read_record(root, rel) or {}
+        if isinstance(record.get("seconds"), (int, float)):
+            hints[rel] = max(1.0, round(float(record["seconds"])))
+    docs = set(executable_documents(root))
+    path = root / HINTS_FILE
+    _atomic_write(path, json.dumps({k: hints[k] for k in sorted(hints) if k in docs}, indent=1) + "\n")
+    return path
+
+
+def expected_seconds(root: Path, rel: str) -> float:
+    """For ordering the work, longest first: the time recorded in this checkout, else the
+    committed hint (:data:`HINTS_FILE`), else a guess from the number of cells."""
     record = read_record(root, rel)
     if record and isinstance(record.get("seconds"), (int, float)):
         return float(record["seconds"])
+    hint = read_hints(root).get(rel)
+    if hint is not None:
+        return hint
     try:
         return float(len(_read_document(root, rel).cells)) / 4
     except Exception:  # noqa: BLE001 - unreadable: it will fail loudly when executed
@@ -324,7 +360,7 @@ def execute_documents(root: Path, documents: Iterable[str] | None = None, *, job
         return []
     timeout = timeout or int((config.get("execute") or {}).get("timeout") or DEFAULT_TIMEOUT)
     jobs = max(1, min(jobs or os.cpu_count() or 1, len(todo)))
-    todo.sort(key=lambda d: -_expected_seconds(root, d))
+    todo.sort(key=lambda d: -expected_seconds(root, d))
     log(f"executing {len(todo)} document(s) on {jobs} core(s): {', '.join(todo)}")
     results: list[ExecutionResult] = []
     with concurrent.futures.ThreadPoolExecutor(max_workers=jobs) as pool:
@@ -447,10 +483,16 @@ def build(root: Path, output: Path | None = None, *, jobs: int | None = None) ->
         return 1
     executed = time.perf_counter()
     staged = stage(root, output / STAGE_DIR, output / STAGE_CACHE_DIR)
-    code = run_jupyter_book(staged, output)
-    if code == 0:
+    # The wheel builds in a subprocess while Sphinx runs here (one core each).
+    with tempfile.TemporaryDirectory(prefix="coursekit-dist-") as dist, \
+            concurrent.futures.ThreadPoolExecutor(max_workers=1) as pool:
+        wheel = pool.submit(build_wheel, root, Path(dist))
+        code = run_jupyter_book(staged, output)
         try:
-            print(f"coursekit.booktools: shipped {ship_wheel(root, output / '_build' / 'html')}", flush=True)
+            built = wheel.result()
+            if code == 0:
+                print(f"coursekit.booktools: shipped {_install_wheel(built, output / '_build' / 'html')}",
+                      flush=True)
         except (OSError, ValueError, subprocess.CalledProcessError) as exc:
             print(f"coursekit.booktools: the coursekit wheel was not built: {exc}", file=sys.stderr, flush=True)
             code = 1
@@ -460,11 +502,11 @@ def build(root: Path, output: Path | None = None, *, jobs: int | None = None) ->
     return code
 
 
-def ship_wheel(root: Path, html_dir: Path) -> Path:
-    """Build the ``coursekit`` wheel of ``root`` (``pip wheel --no-deps``, from a copy of
-    its ``pyproject.toml``, ``README.md`` and ``src/``, so no build folder lands in the
-    repository) into ``html_dir/_static/wheels/``, replacing any older one; its path."""
-    root, target = Path(root).resolve(), Path(html_dir) / WHEELS_DIR
+def build_wheel(root: Path, dest: Path) -> Path:
+    """Build the ``coursekit`` wheel of ``root`` (``pip wheel --no-deps``, from a copy of its
+    ``pyproject.toml``, ``README.md`` and ``src/``, so no build folder lands in the repository)
+    into the folder ``dest``; its path."""
+    root, dest = Path(root).resolve(), Path(dest)
     with tempfile.TemporaryDirectory(prefix="coursekit-wheel-") as tmp:
         project = Path(tmp) / "project"
         project.mkdir()
@@ -475,10 +517,22 @@ def ship_wheel(root: Path, html_dir: Path) -> Path:
         subprocess.run([sys.executable, "-m", "pip", "wheel", "--quiet", "--no-deps",
                         "-w", str(Path(tmp) / "dist"), str(project)], check=True)
         (wheel,) = (Path(tmp) / "dist").glob("coursekit-*-py3-none-any.whl")
-        target.mkdir(parents=True, exist_ok=True)
-        for old in target.glob("coursekit-*.whl"):
-            old.unlink()
-        return Path(shutil.copy2(wheel, target / wheel.name))
+        dest.mkdir(parents=True, exist_ok=True)
+        return Path(shutil.copy2(wheel, dest / wheel.name))
+
+
+def _install_wheel(wheel: Path, html_dir: Path) -> Path:
+    target = Path(html_dir) / WHEELS_DIR
+    target.mkdir(parents=True, exist_ok=True)
+    for old in target.glob("coursekit-*.whl"):
+        old.unlink()
+    return Path(shutil.copy2(wheel, target / wheel.name))
+
+
+def ship_wheel(root: Path, html_dir: Path) -> Path:
+    """:func:`build_wheel` into ``html_dir/_static/wheels/``, replacing any older one; its path."""
+    with tempfile.TemporaryDirectory(prefix="coursekit-dist-") as dist:
+        return _install_wheel(build_wheel(root, Path(dist)), html_dir)
 
 
 # ---------------------------------------------------------------------- command line
@@ -488,7 +542,8 @@ def _parser() -> argparse.ArgumentParser:
     sub = parser.add_subparsers(dest="command", required=True)
     for name, text in (("build", "execute what is stale, then build the book strictly"),
                        ("execute", "execute the stale or missing documents (in parallel)"),
-                       ("status", "list each executable document: fresh, stale or missing")):
+                       ("status", "list each executable document: fresh, stale or missing"),
+                       ("hints", f"rewrite {HINTS_FILE} from the last run's times")):
         p = sub.add_parser(name, help=text)
         p.add_argument("--root", type=Path, default=Path.cwd(),
                        help="the book's root, holding _config.yml and _toc.yml (default: .)")
@@ -517,6 +572,9 @@ def main(argv: Sequence[str] | None = None) -> int:
         if not results:
             print("every executed copy is fresh")
         return 0 if all(r.ok for r in results) else 1
+    if args.command == "hints":
+        print(f"wrote {write_hints(root)}")
+        return 0
     for rel in executable_documents(root):
         state = "fresh" if is_fresh(root, rel) else "stale" if executed_path(root, rel).is_file() else "missing"
         print(f"{state:8s} {rel}")

@@ -46,11 +46,12 @@ from typing import Any, Literal, get_args
 
 Verdict = Literal["reproduced", "differs", "not-checkable"]
 Cause = Literal["arithmetic", "typo", "sign", "model", "method", "inconsistent-data"]
-Source = Literal["cintra2021", "teles2019"]
+Source = Literal["cintra2021", "teles2019", "course2026"]
 
 VERDICTS: tuple[str, ...] = get_args(Verdict)
 CAUSES: tuple[str, ...] = get_args(Cause)
-#: The book's sources (the audit command's ``--source`` choices).
+#: The book's sources (the audit command's ``--source`` choices): the two reports, and the course
+#: itself for the statements it makes on its own (``course2026``).
 SOURCES: tuple[str, ...] = get_args(Source)
 
 #: The contract's JSON fields, in order.
@@ -70,6 +71,8 @@ _CITATIONS: dict[str, str] = {
                   "undergraduate thesis, UFT",
     "teles2019": "Teles, Cardoso, Santos and Farias (2019), Controle de posição de um sistema "
                  "pêndulo-hélice, course report, UFAM",
+    "course2026": "this course itself: the formulas, margins, verdict words and physical laws its own "
+                  "prose and exercises state",
 }
 
 

@@ -9,15 +9,35 @@ audit tables are drawn by :mod:`coursekit.views.audit`.
 from __future__ import annotations
 
 from collections.abc import Iterable, Iterator, Sequence
+from typing import Protocol
 
 from coursekit.claims.core import Claim, ClaimResult, check_source
 
 
-class Registry:
-    """An ordered collection of claims with unique ids."""
+class ResultStore(Protocol):
+    """Where a registry keeps what it evaluated, to read it back instead of recomputing.
 
-    def __init__(self, claims: Iterable[Claim] = ()) -> None:
+    ``load(claim)`` returns the stored :class:`ClaimResult` of ``claim`` or ``None``;
+    ``save(result)`` stores one. A store decides what it keeps and for how long (the
+    course's, :mod:`coursekit.claimsets.registry`, keys its entries by the source of
+    every module the claims are computed from).
+    """
+
+    def load(self, claim: Claim) -> ClaimResult | None: ...
+
+    def save(self, result: ClaimResult) -> None: ...
+
+
+class Registry:
+    """An ordered collection of claims with unique ids.
+
+    ``store``: an optional :class:`ResultStore`; :meth:`evaluate` then reads a claim's
+    result from it when it has one and saves each result it computes.
+    """
+
+    def __init__(self, claims: Iterable[Claim] = (), *, store: ResultStore | None = None) -> None:
         self._claims: dict[str, Claim] = {}
+        self._store = store
         for c in claims:
             self.add(c)
 
@@ -79,4 +99,12 @@ class Registry:
     def evaluate(self, source: str | None = None,
                  prefix: str | Sequence[str] | None = None) -> list[ClaimResult]:
         """Evaluate the selected claims (see :meth:`select`), in registry order."""
-        return [c.evaluate() for c in self.select(source=source, prefix=prefix)]
+        out = []
+        for c in self.select(source=source, prefix=prefix):
+            result = self._store.load(c) if self._store is not None else None
+            if result is None:
+                result = c.evaluate()
+                if self._store is not None:
+                    self._store.save(result)
+            out.append(result)
+        return out

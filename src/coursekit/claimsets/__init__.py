@@ -12,6 +12,7 @@ from coursekit.claims import Claim
 from coursekit.claimsets import (
     balancing,
     closing_loops,
+    course,
     discrete_loop,
     discrete_pid,
     firmware_build,
@@ -30,7 +31,8 @@ from coursekit.claimsets import (
 
 #: The chapters' claim modules, in book order.
 MODULES = (parameters, plausibility_robot, twip_model, pid_theory, rootlocus_design, rootlocus_results, discrete_pid,
-           discrete_loop, closing_loops, twin, balancing, firmware_build, plausibility_propeller, propeller_model, propeller_tuning, propeller_results)
+           discrete_loop, closing_loops, twin, balancing, firmware_build, plausibility_propeller, propeller_model, propeller_tuning, propeller_results,
+           course)
 
 
 def all_claims() -> list[Claim]:

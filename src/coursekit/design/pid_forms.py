@@ -63,6 +63,8 @@ __all__ = [
     "check_pid_time_domain",
     "check_pid_transfer_function",
     "closed_loop_by_blocks",
+    "dc_gain_after_cancellation",
+    "dc_gain_latex",
     "formula_response",
     "laplace_by_rule",
     "loop_response",
@@ -341,3 +343,27 @@ def pd_form_from_tf(controller: object) -> tuple[float, float]:
         raise ValueError(f"controller must be a PD K (s + z) with a constant denominator, got {sys}")
     k = num[0] / den[0]
     return k, num[1] / num[0]
+
+
+# ------------------------------------------------------------------ the DC gain after a cancellation
+#: Chapter 5's symbols for a PID in zero form on the robot's plant: K (s + z_PD)(s + z_PI)/s and -b s/(s^2 - a).
+K_pid, b_plant, a_plant = sp.symbols("K b a", real=True)
+z_PD, z_PI = sp.symbols("z_PD z_PI", real=True)
+
+
+def dc_gain_after_cancellation() -> sp.Expr:
+    """``T(0)`` of the unity-feedback loop of ``K (s + z_PD)(s + z_PI)/s`` and ``-b s/(s^2 - a)``.
+
+    Derived from the whole loop, ``T = C G / (1 + C G)``, by the limit ``s -> 0``: SymPy does the
+    cancellation of the controller's integrator against the plant's zero at ``s = 0`` itself.
+    Chapter 5's exercise on the DC gain prints this expression (glued, not typed)."""
+    controller = K_pid * (s + z_PD) * (s + z_PI) / s
+    plant = -b_plant * s / (s**2 - a_plant)
+    loop = sp.cancel(controller * plant)
+    return sp.factor(sp.limit(sp.cancel(loop / (1 + loop)), s, 0))
+
+
+def dc_gain_latex() -> str:
+    """``T(0) = ...`` of :func:`dc_gain_after_cancellation` as LaTeX, in chapter 5's notation."""
+    names = {z_PD: "z_{PD}", z_PI: "z_{PI}"}
+    return "T(0) = " + sp.latex(dc_gain_after_cancellation(), symbol_names=names)

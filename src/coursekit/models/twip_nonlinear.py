@@ -40,6 +40,7 @@ _th, _w, _u = sp.symbols("theta omega u", real=True)
 
 
 @lru_cache(maxsize=None)
+@disk_cached
 def tilt_acceleration(form: twip.Form = "corrected",
                       input_reference: twip.InputReference = "chassis") -> sp.Expr:
     """``theta_p''`` as a function of ``theta``, ``omega = theta_p'`` and the wheel

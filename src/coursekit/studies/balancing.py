@@ -224,35 +224,85 @@ class _Delayed:
 
 @dataclass(frozen=True)
 class Margins:
-    """Margins of the loop broken at the plant input: gain margin (ratio), phase margin (deg), peak sensitivity."""
+    """Margins of the loop broken at the plant input.
 
-    gain_margin: float
+    ``lower_gain_margin``: the factor the loop gain may drop to before the loop goes unstable
+    (< 1; ``nan`` when no phase crossover limits it downwards); ``upper_gain_margin``: the factor
+    it may rise to (> 1; ``inf`` when nothing limits it upwards). For an open-loop unstable plant
+    both can exist. ``phase_margin`` (deg), ``crossover`` (rad/s, where ``|L| = 1``) and
+    ``peak_sensitivity`` (``max |1/(1 + L)|``, the reciprocal of the smallest distance from
+    ``L`` to ``-1``). ``stable``: whether the unity-feedback loop at the nominal gain is stable,
+    the pole that a cancellation at ``s = 0`` (``z = 1``) hides left out (margins of an unstable
+    loop mean nothing).
+    """
+
+    stable: bool
+    lower_gain_margin: float
+    upper_gain_margin: float
     phase_margin: float
     crossover: float        # rad/s, where |L| = 1
     peak_sensitivity: float
 
+    @property
+    def gain_margin(self) -> float:
+        """The gain margin that limits the loop first: the lower one when there is one."""
+        return self.lower_gain_margin if math.isfinite(self.lower_gain_margin) else self.upper_gain_margin
 
-def _margins(L: Any, discrete: bool) -> Margins:
-    """Margins from the frequency response on a dense grid (up to the Nyquist rate when sampled).
 
-    Phase margin: at each crossing of ``|L| = 1``, ``180 deg + arg L`` wrapped into
-    ``(-180, 180]``; the smallest is reported. Gain margin: python-control's (for this
-    open-loop unstable plant, how far the gain may *drop*). Peak sensitivity:
-    ``max |1/(1 + L)|`` over the grid.
-    """
+#: A phase crossover where ``|L|`` exceeds this is a pole of ``L`` on the boundary (an integrator
+#: at z = 1 or s = 0), not a gain the loop could be scaled to.
+_POLE_MAGNITUDE = 1e3
+
+
+def reduced(L: Any) -> Any:
+    """``L`` with its cancelling pole-zero pairs removed (``control.minreal``): the integrator that
+    cancels the plant's zero at ``s = 0`` (``z = 1``) leaves a hidden closed-loop pole there, which
+    the loop seen at the plant input no longer has."""
+    if isinstance(L, control.TransferFunction):
+        return control.minreal(L, tol=1e-6 if L.isdtime() else 1e-9, verbose=False)
+    return L
+
+
+def loop_is_stable(L: Any) -> bool:
+    """Whether the unity-feedback loop around :func:`reduced` ``L`` is stable."""
+    poles = np.asarray(control.poles(control.feedback(reduced(L), 1)))
+    return bool(np.all(np.abs(poles) < 1.0) if L.isdtime() else np.all(poles.real < 0.0))
+
+
+def gain_margins(L: Any) -> tuple[float, float]:
+    """``(lower, upper)`` gain margins of ``L`` from every phase crossover (``control.stability_margins``
+    with ``returnall``). A continuous transfer function is reduced first (``control.minreal``), so that
+    a controller's integrator that cancels the plant's zero at ``s = 0`` leaves ``L(0)`` finite and its
+    crossover at ``w = 0`` is found."""
     import warnings
 
+    if isinstance(L, control.TransferFunction) and not L.isdtime():
+        L = reduced(L)
     with warnings.catch_warnings(), np.errstate(invalid="ignore", divide="ignore"):
         warnings.simplefilter("ignore")
-        gm = control.stability_margins(L)[0]
+        gms = np.atleast_1d(control.stability_margins(L, returnall=True)[0]).astype(float)
+    gms = gms[np.isfinite(gms) & (gms > 1.0 / _POLE_MAGNITUDE)]
+    lower, upper = gms[gms < 1.0], gms[gms > 1.0]
+    return (float(lower.max()) if lower.size else math.nan, float(upper.min()) if upper.size else math.inf)
+
+
+def _margins(L: Any, discrete: bool) -> Margins:
+    """Margins from :func:`gain_margins` and the frequency response on a dense grid (up to the Nyquist
+    frequency, pi/T, when sampled).
+
+    Phase margin: at each crossing of ``|L| = 1``, ``180 deg + arg L`` wrapped into
+    ``(-180, 180]``; the smallest is reported. Peak sensitivity: ``max |1/(1 + L)|`` over the grid.
+    """
+    lower, upper = gain_margins(L)
     w = np.geomspace(1e-2, math.pi / L.dt * (1 - 1e-9) if discrete else 3e3, 20000)
-    resp = np.asarray(L(np.exp(1j * w * L.dt)) if discrete else L(1j * w)).reshape(-1)
+    with np.errstate(invalid="ignore", divide="ignore"):
+        resp = np.asarray(L(np.exp(1j * w * L.dt)) if discrete else L(1j * w)).reshape(-1)
     mag = np.abs(resp)
     idx = np.flatnonzero(np.diff(np.sign(mag - 1.0)) != 0)
     pms = [(math.degrees(np.angle(-resp[i])), w[i]) for i in idx]
     pm, wc = min(pms) if pms else (math.inf, math.nan)
     S = 1.0 / (1.0 + resp)
-    return Margins(float(gm), float(pm), float(wc), float(np.max(np.abs(S))))
+    return Margins(loop_is_stable(L), lower, upper, float(pm), float(wc), float(np.max(np.abs(S))))
 
 
 def loop_at_input(design: str, sample_time: float | None = None) -> Any:

@@ -261,15 +261,17 @@ def credible_modes(config: str = "stability") -> tuple[int, ...]:
 
 
 def lean_speed(microstep: int, angle: float) -> dict[str, float | bool]:
-    """What a held lean does: the mean acceleration from 1.5 s to 3 s (m/s^2), the speed at 3 s, and whether
-    the speed is steady (changes less than 10 % between 2 s and 3 s)."""
+    """What a held lean does: the mean acceleration from 1.5 s to 3 s (m/s^2), the chassis's mean true
+    tilt over the same time (``tilt``, deg: the tilt actually held, which the firmware's PI leaves
+    beyond the one asked for), the speed at 3 s, and whether the speed is steady (changes less than
+    10 % between 2 s and 3 s)."""
     r = lean(microstep, angle)
     v = np.gradient(r.position, r.t)
     i15, i2, i3 = (int(np.searchsorted(r.t, x)) for x in (1.5, 2.0, 3.0))
     if i3 >= len(r.t):
         raise ValueError(f"angle: the robot falls before 3 s with a {angle} deg lean")
     acc = float((v[i3] - v[i15]) / (r.t[i3] - r.t[i15]))
-    return {"acceleration": acc, "speed": float(v[i3]),
+    return {"acceleration": acc, "tilt": float(np.mean(r.tilt[i15:i3 + 1])), "speed": float(v[i3]),
             "steady": bool(abs(v[i3] - v[i2]) < 0.1 * max(abs(v[i3]), 1e-9))}
 
 

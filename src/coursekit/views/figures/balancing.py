@@ -85,13 +85,19 @@ def frequency_figure(loops: Mapping[str, Any]) -> Figure:
 
 
 def margins_table(rows: Mapping[str, tuple[Margins, Margins]]) -> Table:
-    """Continuous and sampled margins of each design."""
+    """Continuous and sampled margins of each design: how far the gain may drop and rise, the
+    phase margin and the peak of |S|. "none" is written only where the computation found no limit,
+    and "unstable" where the loop at its nominal gain is unstable (its margins mean nothing)."""
     def fmt(m: Margins) -> list[str]:
-        gm = "none" if not math.isfinite(m.gain_margin) else f"{m.gain_margin:.2f}"
+        if not m.stable:
+            return ["unstable"] * 4
+        low = "none" if not math.isfinite(m.lower_gain_margin) else f"{m.lower_gain_margin:.3f}"
+        up = "none" if not math.isfinite(m.upper_gain_margin) else f"{m.upper_gain_margin:.2f}"
         pm = "none" if not math.isfinite(m.phase_margin) else f"{m.phase_margin:.0f}"
-        return [gm, pm, f"{m.peak_sensitivity:.2f}"]
-    return Table(["design", "gain margin (cont.)", "phase margin, deg (cont.)", "peak |S| (cont.)",
-                  "gain margin (5 ms)", "phase margin, deg (5 ms)", "peak |S| (5 ms)"],
+        return [low, up, pm, f"{m.peak_sensitivity:.2f}"]
+    return Table(["design", "gain may drop to (cont.)", "gain may rise to (cont.)", "phase margin, deg (cont.)",
+                  "peak |S| (cont.)", "gain may drop to (5 ms)", "gain may rise to (5 ms)",
+                  "phase margin, deg (5 ms)", "peak |S| (5 ms)"],
                  [[name, *fmt(c), *fmt(d)] for name, (c, d) in rows.items()])
 
 
