@@ -93,3 +93,22 @@ def test_chapter_7_explains_a_held_lean_with_the_models_law():
 def test_the_introduction_does_not_give_the_arm_the_identified_frequency():
     intro = (ROOT / "book" / "intro.md").read_text(encoding="utf-8")
     assert "3.1621" not in intro and "0.1137" not in intro
+
+
+def test_chapter_8_names_the_hidden_pole_it_leaves_out():
+    """The largest |z| of the sampled redesign (0.96) leaves out the closed-loop pole at z = 1 that
+    the integrator's cancellation hides; the chapter says so, and python-control's loop has it."""
+    import control
+    import numpy as np
+
+    from coursekit.studies import balancing as bl
+
+    text = _markdown("08_balancing.ipynb")
+    assert "{glue:text}`hidden_pole:.4f`" in text and "not as a whole" in text
+    assert "besides the hidden pole" in _code("08_balancing.ipynb")
+    d, chk = bl.rootlocus_design()
+    G = bl.plant()
+    whole = control.feedback(d.pid.discrete(0.005) * control.sample_system(G, 0.005, "zoh"), 1)
+    radii = np.sort(np.abs(control.poles(whole)))
+    assert radii[-1] == pytest.approx(1.0, abs=1e-6) and chk.radius < 0.97
+    assert chk.radius == pytest.approx(radii[-2], abs=1e-6)
