@@ -82,6 +82,9 @@ def environment(copy: Path, **extra: str) -> dict[str, str]:
     for name in ("COURSEKIT_CACHE_DIR", "COURSEKIT_NO_CACHE", "COURSEKIT_BOOK_OUTPUT",
                  "COURSEKIT_REUSE_BUILD", "COURSEKIT_TEST_RUN"):
         env.pop(name, None)
+    seeds = REPO.parent / "shared" / "seeds"       # as CI has them beside its clone
+    if "COURSEKIT_SEEDS" not in os.environ and seeds.is_dir():
+        env["COURSEKIT_SEEDS"] = str(seeds)
     env.update(extra)
     return env
 

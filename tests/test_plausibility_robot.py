@@ -27,7 +27,7 @@ def test_computed_verdict_is_the_asserted_one(claim_id):
 
 def test_failed_checks_say_inconsistent_data():
     differs = [c for c in CLAIMS.values() if c.verdict == "differs"]
-    assert [c.id for c in differs] == ["twip.plaus.pole_fixed_axle"]
+    assert [c.id for c in differs] == ["twip.plaus.pole_fixed_axle", "twip.plaus.pole_free_wheels"]
     assert all(c.cause == "inconsistent-data" and "design" in c.note for c in differs)
 
 
@@ -75,3 +75,18 @@ def test_the_failing_check_passes_on_a_plausible_plant():
     needed = n["m_p"] * n["g"] * n["l"] / pr.published_pole() ** 2 - n["m_p"] * n["l"] ** 2
     assert _verdicts(J_p=0.99 * needed)["twip.plaus.pole_fixed_axle"] == "reproduced"
     assert _verdicts(J_p=1.01 * needed)["twip.plaus.pole_fixed_axle"] == "differs"
+
+
+def test_free_wheels_fall_faster_than_a_still_axle_and_slower_than_eq64():
+    """Issue 20, item 4: the two bounds hold for a model whose input imposes the wheels' rotation
+    (Eq. (64)'s wheel rate); with the motors' torque at zero the base moves away and the chassis
+    falls faster (about 9.23 rad/s on Table 3's numbers), still slower than Eq. (64)'s 9.56."""
+    n = pr.table3()
+    free, still = pr.free_wheel_pole(n), pr.fixed_axle_pole(n)
+    assert free == pytest.approx(9.2, abs=0.05)
+    assert still < free < pr.published_pole() < pr.pendulum_pole_bound(n["g"], n["l"])
+    # a lighter wheel lets the base move more easily: the free fall gets faster still
+    assert pr.free_wheel_pole({**n, "m_r": 0.5 * n["m_r"], "J_r": 0.5 * n["J_r"]}) > free
+    for c in CLAIMS.values():
+        if c.id.endswith(("pole_pendulum_bound", "pole_fixed_axle")):
+            assert "still axle" in c.quantity and "wheel" in c.quantity

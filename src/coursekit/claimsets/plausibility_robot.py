@@ -25,6 +25,9 @@ from __future__ import annotations
 
 import math
 from collections.abc import Mapping
+from functools import lru_cache
+
+import sympy as sp
 
 from coursekit.claims import Claim, Tolerance
 from coursekit.sources import cintra2021 as cintra
@@ -96,6 +99,28 @@ def fixed_axle_pole(numbers: Mapping[str, float]) -> float:
     """
     n = numbers
     return math.sqrt(n["m_p"] * n["g"] * n["l"] / (n["J_p"] + n["m_p"] * n["l"] ** 2))
+
+
+@lru_cache(maxsize=1)
+def _free_wheel_stiffness() -> tuple[sp.Expr, dict[str, sp.Symbol]]:
+    """``d theta''/d theta`` at upright, at rest, with the motors' torque at zero: the corrected
+    Eqs. (43)-(44) with the torque as input (:func:`coursekit.models.twip.nonlinear_accelerations`)."""
+    from coursekit.models import twip
+
+    acc = twip.nonlinear_accelerations("corrected", "torque")["theta_pp"]
+    names = {sym.name: sym for sym in acc.free_symbols}
+    at_rest = {names["T"]: 0, names["theta"]: 0, names["omega"]: 0}
+    return sp.simplify(sp.diff(acc, names["theta"]).subs(at_rest)), names
+
+
+def free_wheel_pole(numbers: Mapping[str, float]) -> float:
+    """The falling rate with the motors' torque at zero (wheels free to roll): the base moves away
+    as the chassis falls, so the chassis falls faster than on a still axle. This is the bound of a
+    model whose input is the motors' torque; a model whose input imposes the wheels' rotation (the
+    wheel rate, as Eq. (64)'s) has the still axle's instead (:func:`fixed_axle_pole`)."""
+    k, names = _free_wheel_stiffness()
+    value = float(k.subs({sym: numbers[name] for name, sym in names.items() if name in numbers}))
+    return math.sqrt(value) if value > 0 else 0.0
 
 
 def published_pole() -> float:
@@ -192,20 +217,34 @@ def claims(numbers: Mapping[str, float] | None = None) -> list[Claim]:
         ),
         Claim(
             id=f"{PREFIX}.pole_pendulum_bound", source=src, where="Eq. (64)",
-            quantity="unstable pole at most sqrt(g / l), a point mass on a rod of length l",
+            quantity="unstable pole at most sqrt(g / l), a point mass on a rod of length l on a still "
+                     "axle (a model whose input imposes the wheels' rotation)",
             published=published_pole(), unit="rad/s",
             recompute=lambda: pendulum_pole_bound(n["g"], n["l"]),
             compare=_at_most, verdict="reproduced",
-            note="Eq. (64)'s pole is below the point-mass bound, as a body with its own inertia must be.",
+            note="Eq. (64) is a wheel-rate model, so with its input at zero the axle stays still and no "
+                 "body falls faster than a point mass: its pole is below that bound.",
         ),
         Claim(
             id=f"{PREFIX}.pole_fixed_axle", source=src, where="Eq. (64)",
-            quantity="unstable pole at most sqrt(m_p g l / (J_p + m_p l^2)), the chassis on a still axle",
+            quantity="unstable pole at most sqrt(m_p g l / (J_p + m_p l^2)), the chassis on a still axle "
+                     "(the bound of a wheel-rate model, which Eq. (64) is)",
             published=published_pole(), unit="rad/s",
             recompute=lambda: fixed_axle_pole(n),
             compare=_at_most, verdict="differs", cause="inconsistent-data",
-            note="Eq. (64) falls faster than Table 3's chassis can on an axle held still, so plant "
-                 "and parameters disagree (the sign of Eq. (58)); a design tuned on Eq. (64) "
-                 "expects a faster fall than the robot's.",
+            note="Eq. (64) is the plant from the wheel rate, so this is its bound, and it falls faster "
+                 "than Table 3's chassis can on an axle held still: plant and parameters disagree (the "
+                 "sign of Eq. (58)); a design tuned on Eq. (64) expects a faster fall than the robot's.",
+        ),
+        Claim(
+            id=f"{PREFIX}.pole_free_wheels", source=src, where="Eq. (64)",
+            quantity="unstable pole at most that of the corrected model with the motors' torque at zero "
+                     "(wheels free: the bound of a torque-input model)",
+            published=published_pole(), unit="rad/s",
+            recompute=lambda: free_wheel_pole(n),
+            compare=_at_most, verdict="differs", cause="inconsistent-data",
+            note="With free wheels the base moves away and the chassis falls faster than on a still "
+                 "axle, yet still slower than Eq. (64); and Eq. (64) is a wheel-rate model, whose bound "
+                 "is the still axle's. Either reading, a design tuned on Eq. (64) expects too fast a fall.",
         ),
     ]
