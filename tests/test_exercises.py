@@ -90,3 +90,98 @@ def test_checker_on_a_made_up_exercise():
         assert not check_answer("ch1.ex9", True).right
     finally:
         module.exercises = orig
+
+
+# --------------------------------------------------------------------------
+# Issue 20, item 3: the checkers reject the likely wrong answers, and no exercise is
+# answered by copying a number its chapter prints.
+# --------------------------------------------------------------------------
+MISTAKES = [(i, what) for i, ex in ALL.items() for what in ex.wrong_answers()]
+
+
+@pytest.mark.parametrize("exercise_id", list(ALL))
+def test_every_exercise_lists_at_least_three_likely_wrong_answers(exercise_id):
+    wrong = ALL[exercise_id].wrong_answers()
+    assert len(wrong) >= 3, f"{exercise_id} lists {len(wrong)} likely wrong answers"
+
+
+@pytest.mark.parametrize(("exercise_id", "mistake"), MISTAKES, ids=[f"{i}: {w}" for i, w in MISTAKES])
+def test_the_checker_rejects_each_likely_wrong_answer(exercise_id, mistake):
+    ex = ALL[exercise_id]
+    value = ex.wrong_answers()[mistake]
+    verdict = check_answer(exercise_id, value)
+    assert not verdict.right, f"{exercise_id} accepts {value!r} ({mistake})"
+    assert ex.hint in verdict.message
+
+
+_NUMBER = re.compile(r"(?<![\w.])-?\d+(?:\.\d+)?(?:[eE][-+]?\d+)?")
+_GLUE_REF = re.compile(r"\{glue(?::[a-z]+)?\}`([^`:]+)")
+_HIDDEN = {"remove-cell", "remove-input"}
+
+
+def _significant_digits(token: str) -> int:
+    mantissa = re.split(r"[eE]", token.lstrip("-"))[0]
+    return len(mantissa.replace(".", "").lstrip("0"))
+
+
+def printed_numbers(chapter: int) -> list[float]:
+    """Every number of three or more significant digits a reader of the chapter sees outside the
+    exercises' solutions: markdown, shown code, outputs, and glued values used outside a solution."""
+    (path,) = NOTEBOOKS.glob(f"{chapter:02d}_*.ipynb")
+    cells = json.loads(path.read_text(encoding="utf-8"))["cells"]
+    solution = [c for c in cells if c["cell_type"] == "markdown"
+                and "".join(c["source"]).lstrip().startswith(":::{solution}")]
+    glued_outside = {n for c in cells if c["cell_type"] == "markdown" and c not in solution
+                     for n in _GLUE_REF.findall("".join(c["source"]))}
+    texts: list[str] = []
+    for c in cells:
+        if c in solution:
+            continue
+        tags = set(c.get("metadata", {}).get("tags", []))
+        if c["cell_type"] == "markdown" or not tags & _HIDDEN:
+            texts.append("".join(c["source"]))
+        for out in c.get("outputs", []):
+            name = out.get("metadata", {}).get("scrapbook", {}).get("name")
+            if name is not None and name not in glued_outside:
+                continue
+            if "text" in out:
+                texts.append("".join(out["text"]))
+            for kind, value in out.get("data", {}).items():
+                if "text/" in kind:
+                    texts.append("".join(value) if isinstance(value, list) else value)
+    return [float(t) for text in texts for t in _NUMBER.findall(text) if _significant_digits(t) >= 3]
+
+
+def test_printed_numbers_finds_a_glued_value_and_skips_a_solution():
+    numbers = printed_numbers(4)
+    assert any(math.isclose(n, 9.5616, rel_tol=1e-4) for n in numbers)     # Eq. (64)'s pole, glued
+    assert not any(check_answer("ch4.ex1", n).right for n in numbers)
+
+
+def _copyable(want) -> bool:
+    """A bool, or a small whole number found by a scan (ch7.ex1's gain 3), is not copied from a page: the
+    same digits stand for other things there (a 3-degree release). Its wrong answers are tested instead."""
+    return not isinstance(want, bool) and not (isinstance(want, float) and want.is_integer() and abs(want) < 100)
+
+
+@pytest.mark.parametrize("exercise_id", [i for i, e in ALL.items() if _copyable(e.expected())])
+def test_no_exercise_is_answered_by_a_number_its_chapter_prints(exercise_id):
+    ex = ALL[exercise_id]
+    want = ex.expected()
+    numbers = printed_numbers(int(exercise_id[2:].split(".")[0]))
+    if isinstance(want, tuple):
+        found = [any(math.isclose(n, w, rel_tol=ex.rel_tol, abs_tol=ex.abs_tol) for n in numbers) for w in want]
+        assert not all(found), f"{exercise_id}: every entry of {want} is printed in its chapter"
+        return
+    copied = [n for n in numbers if check_answer(exercise_id, n).right]
+    assert not copied, f"{exercise_id} is answered by {copied[:3]}, printed in its chapter"
+
+
+def test_an_integer_answer_accepts_only_that_integer():
+    assert check_answer("ch7.ex1", expected("ch7.ex1")).right
+    assert not check_answer("ch7.ex1", expected("ch7.ex1") - 0.4).right
+
+
+def test_the_fastest_fall_exercise_says_what_is_held_fixed():
+    question = ALL["ch3.ex2"].question
+    assert "J_p" in question and "stays" in question and "own centre of mass" in question

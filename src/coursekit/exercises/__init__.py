@@ -51,7 +51,11 @@ class Exercise:
     close a number must be (``math.isclose``; element-wise for tuples, a complex
     number by its distance). ``unit``: shown with the value. ``hint``: one sentence for
     a wrong answer. ``kind``: one of :data:`KINDS`. ``unordered``: a tuple answer may
-    come in any order (the roots of a polynomial).
+    come in any order (the roots of a polynomial). ``mistakes``: computes the wrong answers a
+    student is likely to give (a sign error, the published value where it is wrong, a value
+    printed elsewhere in the chapter, the result of the obvious call on the wrong system),
+    each under a few words saying where it comes from; ``tests/test_exercises.py`` checks
+    that the checker rejects every one.
     """
 
     id: str
@@ -63,6 +67,7 @@ class Exercise:
     abs_tol: float = 0.0
     unit: str = ""
     unordered: bool = False
+    mistakes: Callable[[], dict[str, Answer]] | None = None
     _cache: list[Answer] = field(default_factory=list, repr=False, compare=False)
 
     def __post_init__(self) -> None:
@@ -76,6 +81,10 @@ class Exercise:
         if not self._cache:
             self._cache.append(self.answer())
         return self._cache[0]
+
+    def wrong_answers(self) -> dict[str, Answer]:
+        """The likely wrong answers, by where each comes from (empty if none are listed)."""
+        return {} if self.mistakes is None else dict(self.mistakes())
 
 
 @dataclass(frozen=True)

@@ -4,11 +4,32 @@ from __future__ import annotations
 
 from coursekit.exercises import Exercise
 
+#: Exercise ch1.ex1: how far (m) the batteries move the centre of mass up, away from the axle.
+EX1_RAISE = 0.02
 
-def _axle_inertia_uniform_rectangle() -> float:
+
+def _axle_inertia(chassis_inertia: str = "uniform-rectangle", raise_by: float = EX1_RAISE) -> float:
+    """``J_p + m_p (l + raise_by)^2``: the chassis's inertia about the axle, its centre of mass raised."""
     from coursekit.params import TwoWheeledPendulumParams
 
-    return TwoWheeledPendulumParams(chassis_inertia="uniform-rectangle").J_about_axle
+    p = TwoWheeledPendulumParams(chassis_inertia=chassis_inertia)  # type: ignore[arg-type]
+    return p.J_p + p.m_p * (p.l + raise_by) ** 2
+
+
+def _axle_inertia_raised() -> float:
+    return _axle_inertia()
+
+
+def _axle_inertia_mistakes() -> dict[str, float]:
+    from coursekit.params import TwoWheeledPendulumParams
+
+    p = TwoWheeledPendulumParams(chassis_inertia="uniform-rectangle")
+    return {
+        "Table 3's l, not raised (the value printed in the chapter)": p.J_about_axle,
+        "the parallel-axis term of the 2 cm only, added to Table 3's": p.J_about_axle + p.m_p * EX1_RAISE**2,
+        "J_p of Eq. (62) as printed, m_p (L + H)^2 / 12": _axle_inertia("eq62-as-printed"),
+        "J_p alone, without the parallel-axis term": p.J_p,
+    }
 
 
 def _propeller_free_period() -> float:
@@ -20,18 +41,35 @@ def _propeller_free_period() -> float:
     return 2 * math.pi / (p.omega_n * math.sqrt(1 - p.zeta**2))
 
 
+def _propeller_period_mistakes() -> dict[str, float]:
+    import math
+
+    from coursekit.params import PropellerPendulumParams
+
+    p = PropellerPendulumParams()
+    omega_d = p.omega_n * math.sqrt(1 - p.zeta**2)
+    return {
+        "the undamped period 2 pi / omega_n": 2 * math.pi / p.omega_n,
+        "1 / omega_d, without the 2 pi": 1 / omega_d,
+        "omega_d itself, in rad/s": omega_d,
+        "omega_n sqrt(1 - zeta) (the square forgotten), then 2 pi over it": 2 * math.pi / (p.omega_n * math.sqrt(1 - p.zeta)),
+    }
+
+
 #: Chapter 1's exercises, in the order the chapter asks them.
 EXERCISES: list[Exercise] = [
     Exercise(
         id="ch1.ex1",
-        question="With the uniform-rectangle formula for J_p and Table 3's numbers, what is the "
-                 "chassis's inertia about the wheel axle, J_p + m_p l^2, in kg m^2?",
-        answer=_axle_inertia_uniform_rectangle,
-        hint="Compute J_p = m_p (L^2 + H^2) / 12 from the fields of TwoWheeledPendulumParams(), "
-             "then add the parallel-axis term m_p l^2.",
-        kind="compute",
+        question="The batteries are moved so that the centre of mass sits 2 cm higher (l + 0.02 m); the "
+                 "chassis's inertia about its own centre of mass, J_p (uniform-rectangle formula), does not "
+                 "change. What is the chassis's inertia about the wheel axle now, in kg m^2?",
+        answer=_axle_inertia_raised,
+        hint="The parallel-axis theorem takes the whole distance from the axle: J_p + m_p (l + 0.02)^2, "
+             "with J_p = m_p (L^2 + H^2) / 12 from the fields of TwoWheeledPendulumParams().",
+        kind="change-parameter",
         rel_tol=1e-3,
         unit=" kg m^2",
+        mistakes=_axle_inertia_mistakes,
     ),
     Exercise(
         id="ch1.ex2",
@@ -44,5 +82,6 @@ EXERCISES: list[Exercise] = [
         kind="compute",
         rel_tol=1e-3,
         unit=" s",
+        mistakes=_propeller_period_mistakes,
     ),
 ]

@@ -40,6 +40,30 @@ def _ring_wheels() -> float:
     return _coefficient(44, "x", J_r=p.m_r * p.R**2)
 
 
+def _heavier_chassis_mistakes() -> dict[str, float]:
+    from coursekit.params import TwoWheeledPendulumParams
+
+    p = TwoWheeledPendulumParams(chassis_inertia="uniform-rectangle")
+    heavy = EX1_MASS_FACTOR * p.m_p
+    return {
+        "Table 3's chassis, not made heavier": _coefficient(40, "theta", chassis_inertia="uniform-rectangle"),
+        "only m_p l^2 made heavier, J_p left at Table 3's": p.J_p + heavy * p.l**2,
+        "only J_p made heavier, m_p l^2 left at Table 3's": EX1_MASS_FACTOR * p.J_p + p.m_p * p.l**2,
+        "J_p of Eq. (62) as printed": _coefficient(40, "theta", m_p=heavy),
+    }
+
+
+def _ring_wheels_mistakes() -> dict[str, float]:
+    from coursekit.params import TwoWheeledPendulumParams
+
+    p = TwoWheeledPendulumParams()
+    return {
+        "Table 3's discs, not changed to rings": _coefficient(44, "x"),
+        "the wheels' inertia left out, m_p + 2 m_r": p.m_p + 2 * p.m_r,
+        "the chassis left out, 2 m_r + 2 J_r / R^2": 4 * p.m_r,
+    }
+
+
 #: Chapter 2's exercises, in the order the chapter asks them.
 EXERCISES: list[Exercise] = [
     Exercise(
@@ -53,6 +77,7 @@ EXERCISES: list[Exercise] = [
         kind="derive",
         rel_tol=1e-3,
         unit=" kg m^2",
+        mistakes=_heavier_chassis_mistakes,
     ),
     Exercise(
         id="ch2.ex2",
@@ -64,5 +89,6 @@ EXERCISES: list[Exercise] = [
         kind="change-parameter",
         rel_tol=1e-3,
         unit=" kg",
+        mistakes=_ring_wheels_mistakes,
     ),
 ]

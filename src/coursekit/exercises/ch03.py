@@ -36,6 +36,41 @@ def _fastest_falling_length() -> float:
     return float(best.x)
 
 
+def _higher_com_mistakes() -> dict[str, float]:
+    import math
+
+    import control
+
+    from coursekit.params import TwoWheeledPendulumParams
+    from coursekit.plants import ROBOT
+
+    p = TwoWheeledPendulumParams()
+    high = TwoWheeledPendulumParams(l=EX1_LENGTH_FACTOR * p.l)
+    return {
+        "Table 3's l, not doubled": _pole(),
+        "Eq. (64), the published plant, with l doubled":
+            float(max(control.poles(ROBOT.transfer_function("published", params=high)).real)),
+        "the point-mass bound sqrt(g / l) at the new l": math.sqrt(p.g / high.l),
+    }
+
+
+def _fastest_falling_mistakes() -> dict[str, float]:
+    import math
+
+    from coursekit.params import TwoWheeledPendulumParams
+
+    p = TwoWheeledPendulumParams(chassis_inertia="uniform-rectangle")
+    best = _fastest_falling_length()
+    d_r = p.m_p * best**2 - p.J_p            # l* = sqrt((J_p + D R) / m_p) gives D R
+    printed = TwoWheeledPendulumParams()     # J_p of Eq. (62) as printed
+    return {
+        "Table 3's l": p.l,
+        "sqrt(J_p / m_p), the wheels' term D R forgotten": math.sqrt(p.J_p / p.m_p),
+        "J_p of Eq. (62) as printed": math.sqrt((printed.J_p + d_r) / p.m_p),
+        "the chassis's height H, the end of a scan that kept the inertia about the axle fixed": p.H,
+    }
+
+
 #: Chapter 3's exercises, in the order the chapter asks them.
 EXERCISES: list[Exercise] = [
     Exercise(
@@ -49,16 +84,21 @@ EXERCISES: list[Exercise] = [
         kind="change-parameter",
         rel_tol=1e-4,
         unit=" rad/s",
+        mistakes=_higher_com_mistakes,
     ),
     Exercise(
         id="ch3.ex2",
         question="For the corrected plant, which axle-to-centre-of-mass distance l makes the robot "
-                 "fall fastest (the largest unstable pole), in metres?",
+                 "fall fastest (the largest unstable pole), in metres? Only l changes: the chassis's mass "
+                 "moves up or down without changing shape, so J_p, its inertia about its own centre of mass "
+                 "(uniform-rectangle formula), stays at Table 3's value, while the inertia about the axle, "
+                 "J_p + m_p l^2, grows with l.",
         answer=_fastest_falling_length,
         hint="The squared pole is B / (A + E + (C + D) R) with l inside A, B, C and E; set its "
              "derivative in l to zero with SymPy (or scan l numerically): l = sqrt((J_p + D R) / m_p).",
         kind="derive",
         rel_tol=1e-3,
         unit=" m",
+        mistakes=_fastest_falling_mistakes,
     ),
 ]

@@ -44,6 +44,43 @@ def _kp_with_moved_pi_zero() -> float:
     return float(rl.pid_gains(zc, EX2_PI_ZERO, K)[0])
 
 
+def _pd_zero_mistakes() -> dict[str, float]:
+    from coursekit.design import rootlocus as rl
+    from coursekit.design import specs
+    from coursekit.plants import ROBOT
+
+    os_, ts = _requirements()
+    G = ROBOT.linear("published").tf
+    Pd = specs.design_pole(EX1_OVERSHOOT_PCT, ts)
+    negative_rules = rl.angle_deficiency(G, Pd, gain_sign=-rl.rule_sign(G, controller_gain=+1.0))
+    return {
+        "the thesis's 10 % requirement, not tightened": _pd_zero(os_, ts),
+        "the design pole's real part": -Pd.real,
+        "the negative-feedback angle rule with its sign flipped to allow a zero":
+            float(rl.zero_for_angle(Pd, -negative_rules)),
+    }
+
+
+def _kp_mistakes() -> dict[str, float]:
+    from coursekit.design import rootlocus as rl
+    from coursekit.design import specs
+    from coursekit.plants import ROBOT
+    from coursekit.sources import cintra2021 as src
+
+    os_, ts = _requirements()
+    G = ROBOT.linear("published").tf
+    zc = _pd_zero(os_, ts)
+    Pd = specs.design_pole(os_, ts)
+    K = rl.gain_for_point(G * rl.pid_from_zeros(zc, EX2_PI_ZERO, 1.0), Pd)
+    thesis_zi = float(src.EQ80_PI_ZERO.value)
+    K_thesis = rl.gain_for_point(G * rl.pid_from_zeros(zc, thesis_zi, 1.0), Pd)
+    return {
+        "the thesis's PI zero at s = -0.1, not moved": float(rl.pid_gains(zc, thesis_zi, K_thesis)[0]),
+        "the loop gain K instead of K_p": float(K),
+        "K z_c, the PI zero left out of K_p = K (z_c + z_i)": float(K * zc),
+    }
+
+
 #: Chapter 5's exercises, in the order the chapter asks them.
 EXERCISES: list[Exercise] = [
     Exercise(
@@ -55,6 +92,7 @@ EXERCISES: list[Exercise] = [
              "rule (rl.rule_sign) and rl.zero_for_angle; a tighter overshoot lowers P_d's angle, so the zero moves.",
         kind="design",
         rel_tol=1e-4,
+        mistakes=_pd_zero_mistakes,
     ),
     Exercise(
         id="ch5.ex2",
@@ -65,5 +103,6 @@ EXERCISES: list[Exercise] = [
              "rl.pid_gains(z_c, 1.0, K); K_p = K (z_c + z_i).",
         kind="change-parameter",
         rel_tol=1e-4,
+        mistakes=_kp_mistakes,
     ),
 ]

@@ -45,6 +45,46 @@ def _noisy_oscillation() -> float:
     return float(max(st.regulation(r).oscillation for r in runs))
 
 
+def _smallest_kp_mistakes() -> dict[str, float]:
+    kp = _smallest_kp()
+    return {"one below, the last gain that falls": kp - 1.0, "one above": kp + 1.0,
+            "not rounded to the integer the scan asks for": kp - 0.4}
+
+
+def _imu_error_mistakes() -> dict[str, float]:
+    import math
+
+    import numpy as np
+
+    from coursekit.sim.twin import Hardware, Push, Scenario, run
+    from coursekit.studies import twin as st
+
+    at_top = _imu_error_at_top()
+    r = run(Scenario(4.0, 0.0, push=Push(2.0, 0.1, 2.0)), Hardware(microstep=4), st.CONFIGS["stability"])
+    return {
+        "the IMU at its usual height (the chapter's run)": float(np.max(np.abs(r.estimate - r.tilt))),
+        "in radians, not degrees": math.radians(at_top),
+        "the largest |tilt|, not the estimate's error": float(np.max(np.abs(r.tilt))),
+    }
+
+
+def _noisy_oscillation_mistakes() -> dict[str, float]:
+    import math
+
+    from coursekit.sim.twin import Hardware, Scenario, run
+    from coursekit.studies import twin as st
+
+    worst = _noisy_oscillation()
+    quiet = run(Scenario(6.0, 3.0), Hardware(microstep=8), st.CONFIGS["stability"])
+    each = [st.regulation(run(Scenario(6.0, 3.0), Hardware(microstep=8, noise=True, bias=True, seed=s),
+                              st.CONFIGS["stability"])).oscillation for s in NOISE_SEEDS]
+    return {
+        "noise and bias off": st.regulation(quiet).oscillation,
+        "the mean of the five seeds, not the largest": sum(each) / len(each),
+        "in radians, not degrees": math.radians(worst),
+    }
+
+
 #: Chapter 7's exercises, in the order the chapter asks them.
 EXERCISES: list[Exercise] = [
     Exercise(
@@ -55,8 +95,9 @@ EXERCISES: list[Exercise] = [
         hint="Scan kp = 1, 2, 3, ... with run(Scenario(4.0, 3.0), Hardware(microstep=8), "
              "st.CONFIGS['stability'].with_(stability_gains=(kp, 1.0, 2.0))) and stop at the first .balanced.",
         kind="find-limit",
-        abs_tol=0.5,
+        abs_tol=1e-9,
         rel_tol=1e-9,
+        mistakes=_smallest_kp_mistakes,
     ),
     Exercise(
         id="ch7.ex2",
@@ -68,6 +109,7 @@ EXERCISES: list[Exercise] = [
         kind="change-parameter",
         rel_tol=1e-3,
         unit=" deg",
+        mistakes=_imu_error_mistakes,
     ),
     Exercise(
         id="ch7.ex3",
@@ -79,5 +121,6 @@ EXERCISES: list[Exercise] = [
         kind="compute",
         rel_tol=1e-3,
         unit=" deg",
+        mistakes=_noisy_oscillation_mistakes,
     ),
 ]

@@ -10,7 +10,9 @@ EX2_WHEEL_ANGLE_FACTOR = 4.0
 EX1_FILTER_TAU = 0.02
 
 
-def _slowest_lqr_pole() -> float:
+def _slowest_lqr_pole(wheel_angle_divisor: float = EX2_WHEEL_ANGLE_FACTOR, weight_divisor: float = 1.0) -> float:
+    """The largest |z| of the discrete LQR at 5 ms with Bryson's maxima, the wheel angle's divided by
+    ``wheel_angle_divisor`` (and, for a likely mistake, its Q weight divided by ``weight_divisor``)."""
     import numpy as np
 
     from coursekit.design import lqr
@@ -19,44 +21,83 @@ def _slowest_lqr_pole() -> float:
     from coursekit.studies import balancing_lqr as bq
 
     sys = twip_statespace.state_space()
-    maxima = dict(bq.MAXIMA, wheel_angle=bq.MAXIMA["wheel_angle"] / EX2_WHEEL_ANGLE_FACTOR)
-    Q = np.diag([1 / maxima[n] ** 2 for n in sys.state_labels])
+    maxima = dict(bq.MAXIMA, wheel_angle=bq.MAXIMA["wheel_angle"] / wheel_angle_divisor)
+    weights = {n: 1 / maxima[n] ** 2 for n in sys.state_labels}
+    weights["wheel_angle"] /= weight_divisor
+    Q = np.diag([weights[n] for n in sys.state_labels])
     R = np.array([[1 / maxima["wheel_acceleration"] ** 2]])
     design = lqr.dlqr_gains(sys, Q, R, src.SECTION_5_4_SAMPLE_TIME.value)
     return float(np.max(np.abs(design.poles)))
 
 
-def _zero_with_slower_filter() -> float:
+def _slowest_lqr_pole_tighter() -> float:
+    return _slowest_lqr_pole()
+
+
+def _slowest_lqr_mistakes() -> dict[str, float]:
+    return {
+        "Bryson's maxima unchanged (the chapter's LQR)": _slowest_lqr_pole(1.0),
+        "the Q weight divided by 4 instead of the acceptable angle": _slowest_lqr_pole(1.0, EX2_WHEEL_ANGLE_FACTOR),
+        "the acceptable angle multiplied by 4 (a looser rule, not a tighter one)": _slowest_lqr_pole(
+            1.0 / EX2_WHEEL_ANGLE_FACTOR),
+    }
+
+
+def _zero(tau: float) -> float:
     from coursekit.design import redesign as rd
     from coursekit.sources import cintra2021 as src
     from coursekit.studies import balancing as bl
 
     design, _ = rd.redesign_for_sampled_loop(bl.plant(), src.SECTION_5_3_OVERSHOOT.value,
-                                             src.SECTION_5_3_SETTLING_TIME.value, EX1_FILTER_TAU,
+                                             src.SECTION_5_3_SETTLING_TIME.value, tau,
                                              src.SECTION_5_4_SAMPLE_TIME.value)
     return float(design.zeros[0])
+
+
+def _zero_shift() -> float:
+    """How far the redesign's zeros move (rad/s) when the filter goes from the chapter's tau to 20 ms."""
+    from coursekit.studies import balancing as bl
+
+    return _zero(EX1_FILTER_TAU) - _zero(bl.RL_TAU)
+
+
+def _zero_shift_mistakes() -> dict[str, float]:
+    from coursekit.studies import balancing as bl
+
+    return {
+        "the zero with tau = 20 ms itself, not its shift": _zero(EX1_FILTER_TAU),
+        "the chapter's zero, tau = 10 ms": _zero(bl.RL_TAU),
+        "the shift with its sign turned, 10 ms minus 20 ms": _zero(bl.RL_TAU) - _zero(EX1_FILTER_TAU),
+    }
 
 
 #: Chapter 8's exercises, in the order the chapter asks them.
 EXERCISES: list[Exercise] = [
     Exercise(
         id="ch8.ex1",
-        question="Redo the root-locus redesign with a derivative filter of tau = 20 ms: where are the two zeros "
-                 "(give z, the zeros being at s = -z)?",
-        answer=_zero_with_slower_filter,
-        hint="rd.redesign_for_sampled_loop(G, OS, TS, 0.02, T) returns the design first; its .zeros are the "
-             "zeros' distances from the origin.",
+        question="Redo the root-locus redesign for the sampled loop with a derivative filter of tau = 20 ms "
+                 "instead of the chapter's 10 ms. How far do the redesign's zeros move, z(20 ms) - z(10 ms), "
+                 "the zeros being at s = -z (in rad/s; negative if they move towards the origin)?",
+        answer=_zero_shift,
+        hint="Run the redesign twice, with tau = 0.01 and 0.02 (rd.redesign_for_sampled_loop(G, OS, TS, tau, T) "
+             "returns the design first; its .zeros are the zeros' distances from the origin), and subtract. "
+             "The slower filter lags more at the design pole, and the design lowers its overshoot target until "
+             "the sampled loop meets the requirements, so the zeros must move.",
         kind="design",
         rel_tol=1e-3,
+        unit=" rad/s",
+        mistakes=_zero_shift_mistakes,
     ),
     Exercise(
         id="ch8.ex2",
         question="Divide the acceptable wheel angle of Bryson's rule by 4 and redo the discrete LQR at 5 ms: "
                  "what is the largest |z| of the closed-loop poles (the slowest pole)?",
-        answer=_slowest_lqr_pole,
-        hint="Build Q = diag(1/max^2) with bq.MAXIMA's wheel_angle divided by 4, R = 1/max_accel^2, call "
-             "lqr.dlqr_gains(twip_statespace.state_space(), Q, R, T) and take np.max(np.abs(design.poles)).",
+        answer=_slowest_lqr_pole_tighter,
+        hint="Bryson's rule weighs each state by 1/max^2, so dividing the acceptable angle by 4 multiplies its "
+             "weight by 16: build Q = diag(1/max^2) with bq.MAXIMA's wheel_angle divided by 4, R = 1/max_accel^2, "
+             "call lqr.dlqr_gains(twip_statespace.state_space(), Q, R, T) and take np.max(np.abs(design.poles)).",
         kind="change-parameter",
         rel_tol=1e-4,
+        mistakes=_slowest_lqr_mistakes,
     ),
 ]

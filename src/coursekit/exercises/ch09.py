@@ -29,12 +29,49 @@ def doubled_friction_overshoot() -> float:
     return overshoot_from_damping(c / (2.0 * math.sqrt(J * k)))
 
 
-def tip_mass_natural_frequency() -> float:
-    """``omega_n`` (rad/s) of Eq. (7) when ``J = m L^2`` (all of the stated mass at the tip)."""
+def _denominator(tip_mass: bool) -> tuple[float, float, float]:
+    """``(J, c, m g L)`` of Eq. (7)'s denominator, with ``J = m L^2`` when ``tip_mass``."""
     _, den = sp.fraction(sp.cancel(pm.transfer_function()))
     a = sp.Poly(den, pm.s).all_coeffs()
-    omega_sq = (a[2] / a[0]).subs(pm.J, pm.m * pm.L**2)
-    return float(sp.sqrt(omega_sq).subs(pm.numeric_values()))
+    if tip_mass:
+        a = [coef.subs(pm.J, pm.m * pm.L**2) for coef in a]
+    values = pm.numeric_values()
+    return tuple(float(coef.subs(values)) for coef in a)  # type: ignore[return-value]
+
+
+def tip_mass_damping_ratio() -> float:
+    """``zeta`` of Eq. (7) when ``J = m L^2`` (all of the stated mass at the tip), the identified ``c`` kept."""
+    J, c, k = _denominator(tip_mass=True)
+    return c / (2.0 * math.sqrt(J * k))
+
+
+def _tip_mass_mistakes() -> dict[str, float]:
+    p = PropellerPendulumParams()
+    J, c, k = _denominator(tip_mass=True)
+    return {
+        "the report's zeta, J not changed": p.zeta,
+        "the tip-mass natural frequency sqrt(g / L) instead of zeta": math.sqrt(k / J),
+        "c / (2 J omega_n) with the identified omega_n kept": c / (2.0 * J * p.omega_n),
+    }
+
+
+def _friction_mistakes() -> dict[str, float]:
+    p = PropellerPendulumParams()
+    return {
+        "the identified plant, c not doubled": overshoot_from_damping(p.zeta),
+        "a fraction, not a percentage": doubled_friction_overshoot() / 100.0,
+        "c halved instead of doubled": overshoot_from_damping(p.zeta / FRICTION_FACTOR),
+    }
+
+
+def _trim_mistakes() -> dict[str, float]:
+    values = pm.numeric_values()
+    mgl_over_k = float((pm.m * pm.g * pm.L / pm.K).subs(values))
+    return {
+        "the linear model's voltage, m g L theta / K": mgl_over_k * math.radians(REPORT_REFERENCE_DEG),
+        "sin of 45 read in radians": mgl_over_k * math.sin(REPORT_REFERENCE_DEG),
+        "the full-scale m g L / K, as if sin were 1": mgl_over_k,
+    }
 
 
 def trim_voltage_at_set_point() -> float:
@@ -51,20 +88,20 @@ EXERCISES: list[Exercise] = [
         answer=doubled_friction_overshoot,
         hint="Substitute 2c into the denominator J s^2 + c s + m g L of your transfer function; then "
              "zeta = c / (2 sqrt(J m g L)) and the overshoot is 100 exp(-pi zeta / sqrt(1 - zeta^2)).",
-        kind="change-parameter", rel_tol=5e-3, unit=" %"),
+        kind="change-parameter", rel_tol=5e-3, unit=" %", mistakes=_friction_mistakes),
     Exercise(
         id="ch9.ex2",
-        question="Redo the coefficient match with all of the stated mass at the tip, J = m L^2: what natural "
-                 "frequency does the transfer function then have?",
-        answer=tip_mass_natural_frequency,
-        hint="omega_n^2 is the constant term of the monic denominator, m g L / J; put J = m L^2 and the "
-             "report's m, g, L (it is the plausibility bound sqrt(g/L)).",
-        kind="derive", rel_tol=1e-3, unit=" rad/s"),
+        question="Redo the coefficient match with all of the stated mass at the tip, J = m L^2, and keep the "
+                 "identified friction c: what damping ratio zeta does the transfer function then have?",
+        answer=tip_mass_damping_ratio,
+        hint="Match J s^2 + c s + m g L to J (s^2 + 2 zeta omega_n s + omega_n^2): zeta = c / (2 sqrt(J m g L)); "
+             "put J = m L^2 with the report's m, L and the identified c. Both J and omega_n change.",
+        kind="derive", rel_tol=1e-3, mistakes=_tip_mass_mistakes),
     Exercise(
         id="ch9.ex3",
         question="Which constant voltage holds the nonlinear arm at the report's 45 degree set point?",
         answer=trim_voltage_at_set_point,
         hint="Set theta'' = theta' = 0 in the nonlinear balance (keep sin(theta)) and solve for V; "
              "the linear model's voltage, m g L theta / K, is larger.",
-        kind="compute", rel_tol=1e-3, unit=" V"),
+        kind="compute", rel_tol=1e-3, unit=" V", mistakes=_trim_mistakes),
 ]

@@ -1,0 +1,151 @@
+"""A second reader of the course's prose (issue 20, item 5): a number a computation can give is glued.
+
+Every number of two or more significant digits in a markdown cell of ``notebooks/*.ipynb`` or
+in ``book/*.md`` must be one of:
+
+* glued (``{glue:text}`name:fmt```: the role is removed before scanning);
+* a number a source prints (any :class:`coursekit.sources.Published` value of cintra2021 or
+  teles2019, in its own unit, or in ms for a time in s, or in % for a fraction, as printed or
+  rounded to the digits typed), since the audit gives each of them a verdict;
+* the angle condition's 180 and 360 degrees, and a Python version;
+* a label: an equation, table, section, figure, appendix or listing number, a year, an
+  exercise id, a heading's number;
+* or listed in ``tests/typed_numbers.json``, the known backlog of typed numbers, by page.
+
+The backlog may only shrink: the test fails on a typed number that is not in it (a new one)
+and on a listed one that is no longer typed (take it off the list). Numbers of one
+significant digit (``1/8 step``, ``s = -1``, ``5 ms``) are not scanned: they are the
+parameters of a question more often than its results. Code, inline code, math roles and MyST
+references are not prose and are not scanned; inline math (``$...$``) is, because a reader
+reads it as a statement.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+import re
+from collections import Counter
+from pathlib import Path
+
+import pytest
+
+from conftest import ROOT
+
+BACKLOG_FILE = ROOT / "tests" / "typed_numbers.json"
+NOTEBOOKS = sorted((ROOT / "notebooks").glob("*.ipynb"))
+PAGES = sorted((ROOT / "book").glob("*.md"))
+
+_NOT_PROSE = [
+    re.compile(r"```.*?```", re.S),                               # code blocks
+    re.compile(r"\{[a-z:]+\}`[^`]*`"),                             # roles: glue, ref, eq, numref, cite, doc
+    re.compile(r"`[^`]*`"),                                        # inline code
+    re.compile(r"^:[a-z_-]+:.*$", re.M),                           # directive options
+    re.compile(r"^\(.*\)=\s*$", re.M),                             # labels
+    re.compile(r"^#.*$", re.M),                                    # headings (their numbers are labels)
+    re.compile(r"https?://\S+"),
+    re.compile(r"!\[[^\]]*\]\([^)]*\)"),
+    re.compile(r"\b(?:Eqs?|Equations?)\.?\s*\(\d+[a-z]?\)(?:\s*(?:-|–|to|and|,)\s*\(\d+[a-z]?\))*"),
+    re.compile(r"\((\d+)\)(?:\s*(?:-|–|to|and|,)\s*\(\d+\))*"),    # bare equation numbers
+    re.compile(r"\b(?:Tables?|Sections?|Figs?\.?|Figures?|Appendi(?:x|ces)|Listings?|Chapters?|Items?|Exercises?|"
+               r"Steps?|Lines?)\s+[\dIVX]+(?:\.\d+)*", re.I),
+    re.compile(r"\b(?:19|20)\d\d\b"),
+    re.compile(r"\bch\d+\.ex\d+\b"),
+    re.compile(r"\bPython\s+\d+\.\d+"),
+    re.compile(r"-?\b(?:180|360)\s*(?:°|\^\\circ|deg|\(\\mathrm\{mod\}|\\pmod|\(mod)"),   # the angle condition's constants
+]
+_NUMBER = re.compile(r"(?<![\w.])-?\d+(?:[.,]\d+)?(?![\w.]*\d)")
+
+
+def _significant_digits(token: str) -> int:
+    """``0.090`` has 2, ``6050`` has 3, ``500`` has 1 (a whole number's trailing zeros are not counted)."""
+    digits = token.lstrip("-")
+    if "." in digits or "," in digits:
+        return len(digits.replace(".", "").replace(",", "").lstrip("0"))
+    return len(digits.lstrip("0").rstrip("0"))
+
+
+def _source_values() -> list[float]:
+    from coursekit.sources import Published, cintra2021, teles2019
+
+    def flat(v):
+        if isinstance(v, (tuple, list)):
+            for x in v:
+                yield from flat(x)
+        elif isinstance(v, complex):
+            yield v.real
+            yield v.imag
+        elif isinstance(v, (int, float)) and not isinstance(v, bool):
+            yield float(v)
+
+    out: list[float] = []
+    for module in (cintra2021, teles2019):
+        for obj in vars(module).values():
+            if isinstance(obj, Published):
+                units = obj.unit if isinstance(obj.unit, tuple) else None
+                for k, x in enumerate(flat(obj.value)):
+                    unit = units[k] if units is not None and k < len(units) else obj.unit
+                    scales = [1.0] + ([1000.0] if unit == "s" else []) + ([100.0] if unit == "" else [])
+                    out += [s * x for s in scales] + [-s * x for s in scales]
+    return out
+
+
+def typed_numbers(text: str, source_values: list[float]) -> list[str]:
+    """The numbers of ``text``'s prose that are typed: not glued, not a source's, not a label."""
+    for pattern in _NOT_PROSE:
+        text = pattern.sub(" ", text)
+    out = []
+    for token in _NUMBER.findall(text):
+        if _significant_digits(token) < 2:
+            continue
+        x = float(token.replace(",", "."))
+        decimals = len(re.split(r"[.,]", token)[1]) if re.search(r"[.,]", token) else 0
+        if any(math.isclose(x, round(v, decimals), rel_tol=1e-9, abs_tol=1e-12) for v in source_values):
+            continue                                                # a source's value, as printed or rounded
+        out.append(token)
+    return out
+
+
+def _markdown(path: Path) -> list[str]:
+    if path.suffix == ".md":
+        return [path.read_text(encoding="utf-8")]
+    cells = json.loads(path.read_text(encoding="utf-8"))["cells"]
+    return ["".join(c["source"]) for c in cells if c["cell_type"] == "markdown"]
+
+
+def page_inventory() -> dict[str, list[str]]:
+    values = _source_values()
+    inventory = {}
+    for path in [*NOTEBOOKS, *PAGES]:
+        found = sorted(t for text in _markdown(path) for t in typed_numbers(text, values))
+        if found:
+            inventory[str(path.relative_to(ROOT))] = found
+    return inventory
+
+
+def test_the_scanner_skips_glue_labels_and_source_values_and_finds_a_typed_number():
+    values = _source_values()
+    text = ("The pole is {glue:text}`ol_pole:.4f` rad/s (Eq. (64), Table 3, Section 5.3, 2021); Table 3's l is "
+            "0.045 m, and the loop settles in 0.42 s.")
+    assert typed_numbers(text, values) == ["0.42"]
+    assert typed_numbers("a gain of 6050 pulses", values) == ["6050"]
+    assert typed_numbers("1/8 step and s = -1", values) == []
+
+
+def test_typed_numbers_in_prose_are_only_the_known_backlog_and_it_only_shrinks():
+    backlog = json.loads(BACKLOG_FILE.read_text(encoding="utf-8"))
+    now = page_inventory()
+    new, gone = {}, {}
+    for page in sorted(set(now) | set(backlog)):
+        have, listed = Counter(now.get(page, [])), Counter(backlog.get(page, []))
+        if have - listed:
+            new[page] = sorted((have - listed).elements())
+        if listed - have:
+            gone[page] = sorted((listed - have).elements())
+    assert not new, ("numbers typed in prose: glue them (a computation gives them) or, if a source prints them, "
+                     f"make them a Published value: {new}")
+    assert not gone, f"no longer typed, take them off tests/typed_numbers.json: {gone}"
+
+
+if __name__ == "__main__":  # pragma: no cover - regenerate the backlog: python tests/test_second_reader.py
+    BACKLOG_FILE.write_text(json.dumps(page_inventory(), indent=1, ensure_ascii=False) + "\n", encoding="utf-8")
