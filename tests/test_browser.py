@@ -25,10 +25,12 @@ the test loads the page from a local HTTP server and fails if
 Each page's weight is recorded, and ``tests/conftest.py`` prints the table at the end
 of the run.
 
-Each content page is saved as a full-page screenshot in
+Each content page is saved as a screenshot of its first screen in
 ``_build/screenshots/`` (``book/intro.html`` -> ``book__intro.png``), drawn at 3/4 scale
-(the 1280 px wide layout as a 960 px wide image: readable, and a third cheaper to
-draw than at full scale; the pages of the book are up to 36,000 px tall).
+(the 1280 px wide layout as a 960 px wide image). With ``COURSEKIT_FULL_SCREENSHOTS=1`` the
+screenshot is of the whole page instead, for a reviewer who wants to read every page as an
+image: the pages are up to 36,000 px tall, and drawing one whole costs about 1.8 s against
+0.1 s for the first screen, a tenth of ``make test``'s browser time, so it is not the default.
 ``index.html`` (a redirect written by Jupyter Book) is checked to land on the
 root page, and any built page not in ``_toc.yml`` is checked too.
 
@@ -471,6 +473,10 @@ def _check_axe(page: Any, axe_source: str, report: PageReport) -> None:
         report.add("axe", "\n".join(v.lines(report.rel)))
 
 
+#: Whole-page screenshots (``COURSEKIT_FULL_SCREENSHOTS=1``) instead of the first screen's.
+FULL_SCREENSHOTS = os.environ.get("COURSEKIT_FULL_SCREENSHOTS", "") == "1"
+
+
 def check_page(browser: Any, site: Site, rel: str, *, screenshot_dir: Path | None,
                expect_url: str | None = None, axe_source: str | None = None) -> PageReport:
     """Load ``rel`` in a fresh browser context and run every check on it (axe-core's too,
@@ -533,7 +539,7 @@ def check_page(browser: Any, site: Site, rel: str, *, screenshot_dir: Path | Non
             _check_axe(page, axe_source, report)
         if screenshot_dir is not None:
             screenshot_dir.mkdir(parents=True, exist_ok=True)
-            page.screenshot(path=str(screenshot_dir / screenshot_name(rel)), full_page=True)
+            page.screenshot(path=str(screenshot_dir / screenshot_name(rel)), full_page=FULL_SCREENSHOTS)
         if expect_url is None:  # a redirect's first document is gone once it navigates
             _weigh(responses, base, report)
     except Exception as exc:  # a timeout or a crashed page: report it with the rest
