@@ -13,8 +13,11 @@ twice. ``--nbval-lax`` runs (outputs not compared) write nothing.
 
 **Order.** The notebooks run first, longest first, then the long test files that need no
 book (:data:`LEAD_FILES`), then one book test file (:data:`FIRST_BOOK_FILE`: the worker that
-takes it builds the book), then the tests that need no book, and last the tests that need it
-(those whose fixtures include ``built_book``). With pytest-xdist (``make test``: ``-n auto
+takes it builds the book), then a few longer test files that need no book
+(:data:`FILL_FILES`: they keep the other worker busy while the book builds), then the files
+with a test that needs the book (one whose fixtures include ``built_book``), the longest
+first (:data:`LONG_BOOK_FILES`), and last the other tests that need no book: short ones, so
+that the two workers end together (a long file last kept one worker alone for 28 s). With pytest-xdist (``make test``: ``-n auto
 --dist loadfile``, a file's tests on one worker, each notebook's cells in order on one kernel)
 both cores stay busy while the book waits for the notebooks it is built from, and while it
 builds; the browser checks of the pages are two files (``tests/test_browser.py`` and
@@ -159,6 +162,15 @@ LEAD_FILES = ("test_notebooks.py", "test_cli.py", "test_explorer_web.py")
 FIRST_BOOK_FILE = "test_book_build.py"
 
 
+#: The book's long test files, longest first (about 40, 35, 28 and 10 s on a quiet machine).
+LONG_BOOK_FILES = ("test_browser.py", "test_browser_pages.py", "test_explorer_widget.py", "test_accessibility.py")
+#: Files of tests that need no book and take a few seconds each (about 30 s in all): they run
+#: while one worker builds the book (12 to 20 s), before the book's long files; the other tests
+#: that need no book, short ones, run last and even out the two workers' ends.
+FILL_FILES = ("test_firmware_build.py", "test_tuning.py", "test_twip_lagrange.py", "test_twin_batch.py",
+              "test_studies.py")
+
+
 def _is_book_test(item: pytest.Item) -> bool:
     """Whether the test needs the built book (its fixtures include ``built_book``)."""
     return "built_book" in getattr(item, "fixturenames", ())
@@ -174,11 +186,20 @@ def pytest_collection_modifyitems(session: pytest.Session, config: pytest.Config
     others = [i for i in items if not _is_nbval_cell(i)]
     name = lambda i: Path(str(i.fspath)).name  # noqa: E731
     lead = [i for i in others if name(i) in LEAD_FILES]
-    book = [i for i in others if name(i) not in LEAD_FILES and _is_book_test(i)]
-    rest = [i for i in others if name(i) not in LEAD_FILES and not _is_book_test(i)]
+    # a file with any test that needs the book goes with the book tests, whole (--dist loadfile
+    # places a file where its first test is)
+    book_files = {name(i) for i in others if name(i) not in LEAD_FILES and _is_book_test(i)}
+    book = [i for i in others if name(i) in book_files]
+    rest = [i for i in others if name(i) not in LEAD_FILES and name(i) not in book_files]
     first_book = [i for i in book if name(i) == FIRST_BOOK_FILE] or book[:1]
-    book = [i for i in book if i not in first_book]
-    items[:] = notebooks + lead + first_book + rest + book
+    first_names = {name(i) for i in first_book}
+    book = [i for i in book if name(i) not in first_names]
+    # the longest book files first, so that the two workers end together (stable: the others keep
+    # their order after them)
+    book.sort(key=lambda i: LONG_BOOK_FILES.index(name(i)) if name(i) in LONG_BOOK_FILES else len(LONG_BOOK_FILES))
+    fill = [i for i in rest if name(i) in FILL_FILES]
+    tail = [i for i in rest if name(i) not in FILL_FILES]
+    items[:] = notebooks + lead + first_book + fill + book + tail
 
 
 def pytest_configure(config: pytest.Config) -> None:
@@ -190,7 +211,7 @@ def pytest_configure(config: pytest.Config) -> None:
 # ----------------------------------------------------------------------------- cost
 #: Seconds spent per test file (setup, call and teardown of its tests, on whichever worker).
 _FILE_SECONDS: dict[str, float] = {}
-SLOWEST_FILES = 5
+SLOWEST_FILES = int(os.environ.get("COURSEKIT_SLOWEST_FILES", "5"))
 
 
 def pytest_runtest_logreport(report: pytest.TestReport) -> None:

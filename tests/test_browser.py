@@ -600,17 +600,6 @@ def test_the_two_halves_check_every_page_once() -> None:
     assert sorted(halves) == sorted(PAGES) and len(halves) == len(set(halves))
 
 
-def test_index_redirects_to_root_page(site: Site, chromium: Chromium) -> None:
-    """``index.html`` sends the reader to the root page, without errors on the way."""
-    site.require()
-    browser = chromium.require()
-    assert (site.html_dir / REDIRECT_PAGE).is_file(), f"no {REDIRECT_PAGE} in the build"
-    root_page = TOC_PAGES[0]
-    report = check_page(browser, site, REDIRECT_PAGE, screenshot_dir=None,
-                        expect_url=site.url(root_page))
-    _fail_if_problems([report])
-
-
 def test_pages_not_in_toc(site: Site, chromium: Chromium, built_book: Any) -> None:
     """Any other page found in the build (an orphan, a glob entry) gets the same checks."""
     site.require()

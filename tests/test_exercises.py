@@ -14,6 +14,11 @@ from coursekit.exercises import CHAPTERS, KINDS, Exercise, check_answer, exercis
 
 NOTEBOOKS = Path(__file__).resolve().parents[1] / "notebooks"
 ALL = exercises()
+#: The exercises whose answer is not one real number, and those whose answer is a small whole number
+#: found by a scan. Typed here, not computed, so that collecting the tests computes no answer (every
+#: pytest worker collects them all); test_the_answer_kinds_are_as_listed checks both lists.
+TUPLE_ANSWERS = frozenset({"ch10.ex2"})
+WHOLE_NUMBER_ANSWERS = frozenset({"ch7.ex1"})
 
 
 def _wrong_value(want):
@@ -52,8 +57,13 @@ def test_right_answer_is_right_and_wrong_answer_is_wrong(exercise_id):
     assert "not yet" in check_answer(exercise_id, "twelve").message
 
 
-@pytest.mark.parametrize("exercise_id", [i for i, e in ALL.items()
-                                         if isinstance(e.expected(), float)])
+def test_the_answer_kinds_are_as_listed():
+    assert {i for i, e in ALL.items() if not isinstance(e.expected(), float)} == TUPLE_ANSWERS
+    assert {i for i, e in ALL.items() if isinstance(e.expected(), float) and e.expected().is_integer()
+            and abs(e.expected()) < 100} == WHOLE_NUMBER_ANSWERS
+
+
+@pytest.mark.parametrize("exercise_id", [i for i in ALL if i not in TUPLE_ANSWERS])
 def test_a_number_within_tolerance_is_right_and_says_too_large_or_small(exercise_id):
     ex = ALL[exercise_id]
     want = ex.expected()
@@ -96,22 +106,16 @@ def test_checker_on_a_made_up_exercise():
 # Issue 20, item 3: the checkers reject the likely wrong answers, and no exercise is
 # answered by copying a number its chapter prints.
 # --------------------------------------------------------------------------
-MISTAKES = [(i, what) for i, ex in ALL.items() for what in ex.wrong_answers()]
-
-
 @pytest.mark.parametrize("exercise_id", list(ALL))
-def test_every_exercise_lists_at_least_three_likely_wrong_answers(exercise_id):
-    wrong = ALL[exercise_id].wrong_answers()
-    assert len(wrong) >= 3, f"{exercise_id} lists {len(wrong)} likely wrong answers"
-
-
-@pytest.mark.parametrize(("exercise_id", "mistake"), MISTAKES, ids=[f"{i}: {w}" for i, w in MISTAKES])
-def test_the_checker_rejects_each_likely_wrong_answer(exercise_id, mistake):
+def test_the_checker_rejects_each_likely_wrong_answer(exercise_id):
+    """At least three likely wrong answers per exercise (Exercise.mistakes), each rejected with the hint."""
     ex = ALL[exercise_id]
-    value = ex.wrong_answers()[mistake]
-    verdict = check_answer(exercise_id, value)
-    assert not verdict.right, f"{exercise_id} accepts {value!r} ({mistake})"
-    assert ex.hint in verdict.message
+    wrong = ex.wrong_answers()
+    assert len(wrong) >= 3, f"{exercise_id} lists {len(wrong)} likely wrong answers"
+    accepted = {what: value for what, value in wrong.items() if check_answer(exercise_id, value).right}
+    assert not accepted, f"{exercise_id} accepts likely wrong answers: {accepted}"
+    for value in wrong.values():
+        assert ex.hint in check_answer(exercise_id, value).message
 
 
 _NUMBER = re.compile(r"(?<![\w.])-?\d+(?:\.\d+)?(?:[eE][-+]?\d+)?")
@@ -158,13 +162,9 @@ def test_printed_numbers_finds_a_glued_value_and_skips_a_solution():
     assert not any(check_answer("ch4.ex1", n).right for n in numbers)
 
 
-def _copyable(want) -> bool:
-    """A bool, or a small whole number found by a scan (ch7.ex1's gain 3), is not copied from a page: the
-    same digits stand for other things there (a 3-degree release). Its wrong answers are tested instead."""
-    return not isinstance(want, bool) and not (isinstance(want, float) and want.is_integer() and abs(want) < 100)
-
-
-@pytest.mark.parametrize("exercise_id", [i for i, e in ALL.items() if _copyable(e.expected())])
+# A small whole number found by a scan (ch7.ex1's gain 3) is not copied from a page: the same digits stand
+# for other things there (a 3-degree release). Its wrong answers are tested instead.
+@pytest.mark.parametrize("exercise_id", [i for i in ALL if i not in WHOLE_NUMBER_ANSWERS])
 def test_no_exercise_is_answered_by_a_number_its_chapter_prints(exercise_id):
     ex = ALL[exercise_id]
     want = ex.expected()
