@@ -48,7 +48,7 @@ _NOT_PROSE = [
     re.compile(r"\b(?:Eqs?|Equations?)\.?\s*\(\d+[a-z]?\)(?:\s*(?:-|–|to|and|,)\s*\(\d+[a-z]?\))*"),
     re.compile(r"\((\d+)\)(?:\s*(?:-|–|to|and|,)\s*\(\d+\))*"),    # bare equation numbers
     re.compile(r"\b(?:Tables?|Sections?|Figs?\.?|Figures?|Appendi(?:x|ces)|Listings?|Chapters?|Items?|Exercises?|"
-               r"Steps?|Lines?)\s+[\dIVX]+(?:\.\d+)*", re.I),
+               r"Steps?|Lines?)\s+[\dIVX]+(?:\.\d+)*(?:\s*(?:-|–|\band\b|\bto\b)\s*\d+(?:\.\d+)*)*", re.I),
     re.compile(r"\b(?:19|20)\d\d\b"),
     re.compile(r"\bch\d+\.ex\d+\b"),
     re.compile(r"\bPython\s+\d+\.\d+"),
