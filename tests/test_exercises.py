@@ -157,8 +157,13 @@ def printed_numbers(chapter: int) -> list[float]:
 
 
 def test_printed_numbers_finds_a_glued_value_and_skips_a_solution():
+    import control
+
+    from coursekit.plants import ROBOT
+
+    eq64_pole = float(max(control.poles(ROBOT.transfer_function("published")).real))
     numbers = printed_numbers(4)
-    assert any(math.isclose(n, 9.5616, rel_tol=1e-4) for n in numbers)     # Eq. (64)'s pole, glued
+    assert any(math.isclose(n, eq64_pole, rel_tol=1e-9) for n in numbers)   # glued as ol_pole
     assert not any(check_answer("ch4.ex1", n).right for n in numbers)
 
 

@@ -13,7 +13,7 @@ def _axle_inertia(chassis_inertia: str = "uniform-rectangle", raise_by: float = 
     from coursekit.params import TwoWheeledPendulumParams
 
     p = TwoWheeledPendulumParams(chassis_inertia=chassis_inertia)  # type: ignore[arg-type]
-    return p.J_p + p.m_p * (p.l + raise_by) ** 2
+    return TwoWheeledPendulumParams(chassis_inertia=chassis_inertia, l=p.l + raise_by).J_about_axle  # type: ignore[arg-type]
 
 
 def _axle_inertia_raised() -> float:

@@ -21,11 +21,9 @@ def _slowest_lqr_pole(wheel_angle_divisor: float = EX2_WHEEL_ANGLE_FACTOR, weigh
     from coursekit.studies import balancing_lqr as bq
 
     sys = twip_statespace.state_space()
-    maxima = dict(bq.MAXIMA, wheel_angle=bq.MAXIMA["wheel_angle"] / wheel_angle_divisor)
-    weights = {n: 1 / maxima[n] ** 2 for n in sys.state_labels}
-    weights["wheel_angle"] /= weight_divisor
-    Q = np.diag([weights[n] for n in sys.state_labels])
-    R = np.array([[1 / maxima["wheel_acceleration"] ** 2]])
+    Q, R = bq.weights(dict(bq.MAXIMA, wheel_angle=bq.MAXIMA["wheel_angle"] / wheel_angle_divisor))
+    k = sys.state_labels.index("wheel_angle")
+    Q[k, k] /= weight_divisor
     design = lqr.dlqr_gains(sys, Q, R, src.SECTION_5_4_SAMPLE_TIME.value)
     return float(np.max(np.abs(design.poles)))
 

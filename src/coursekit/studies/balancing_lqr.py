@@ -49,11 +49,12 @@ MAXIMA = {"tilt": math.radians(10.0), "tilt_rate": 2.0, "wheel_angle": 0.5, "whe
           "wheel_acceleration": 40.0}
 
 
-def weights() -> tuple[np.ndarray, np.ndarray]:
-    """``(Q, R)`` from :data:`MAXIMA`."""
+def weights(maxima: dict[str, float] | None = None) -> tuple[np.ndarray, np.ndarray]:
+    """``(Q, R)`` by Bryson's rule from ``maxima`` (default :data:`MAXIMA`): each weight is 1/max^2."""
+    m = MAXIMA if maxima is None else maxima
     labels = twip_statespace.state_space().state_labels
-    return (np.diag([1.0 / MAXIMA[n] ** 2 for n in labels]),
-            np.array([[1.0 / MAXIMA["wheel_acceleration"] ** 2]]))
+    return (np.diag([1.0 / m[n] ** 2 for n in labels]),
+            np.array([[1.0 / m["wheel_acceleration"] ** 2]]))
 
 
 @lru_cache(maxsize=2)
