@@ -25,6 +25,7 @@ from coursekit.claimsets import (
     propeller_tuning,
     rootlocus_design,
     rootlocus_results,
+    source_figures,
     twin,
     twip_model,
 )
@@ -32,7 +33,7 @@ from coursekit.claimsets import (
 #: The chapters' claim modules, in book order.
 MODULES = (parameters, plausibility_robot, twip_model, pid_theory, rootlocus_design, rootlocus_results, discrete_pid,
            discrete_loop, closing_loops, twin, balancing, firmware_build, plausibility_propeller, propeller_model, propeller_tuning, propeller_results,
-           course)
+           source_figures, course)
 
 
 def all_claims() -> list[Claim]:

@@ -129,6 +129,70 @@ EQS86_88_PID_GAINS = Published((9.7289, 0.9549, EQ82_PID_GAIN.value), ("", "1/s"
 EQ89_CLOSED_LOOP = Published((2.9772, 16.16, 182.4), ("", "1/s", "1/s^2"), "Eq. (89)",
                              "closed-loop gain, and the s and constant coefficients of its denominator")
 
+# ------------------------------------------------------------------ Chapter 5's figures and their commands
+#: Each figure of Chapter 5 that a listing draws: (the appendix, the listing's command, what the
+#: thesis's text says the figure shows), quoted as printed. The listings are Apêndices III
+#: (sistemaSemControlador.m), IV (projetoCompensadorPID.m) and VI (poloProjeto.m). Apêndice IV
+#: uses ``gpid`` but defines it only in a comment; the line that defines it is Apêndice X's.
+_FIG = ("", "", "")
+FIG20_LISTING = Published(
+    ("Apêndice III", "step(gs, 'r'); axis([0 1 -90 1])",
+     "O ângulo de inclinação θp aumenta rapidamente resultando na queda do pêndulo. "
+     "Esta resposta indica que o sistema é instável."), _FIG, "Fig. 20",
+    "open-loop step response: the listing's command and what the text says it shows")
+FIG21_LISTING = Published(
+    ("Apêndice III", "pzmap(gs)",
+     "Como um dos polos da função de transferência encontra-se no semiplano direito do plano s "
+     "significa que o sistema é instável."), _FIG, "Fig. 21",
+    "open-loop poles and zeros: the listing's command and what the text says it shows")
+FIG23_LISTING = Published(
+    ("Apêndice III", "gsmf = feedback(gs, 1); impulse(gsmf, 'r'); title('Resposta ao degrau em Malha Fechada', 'FontSize', 16)",
+     "A resposta ao degrau do sistema em malha fechada é mostrada na Figura 23. O ângulo aumenta "
+     "rapidamente, indicando instabilidade."), _FIG, "Fig. 23",
+    "closed-loop 'step response': the listing's command and what the text says it shows")
+FIG24_LISTING = Published(
+    ("Apêndice III", "gsmf = feedback(gs, 1); rlocus(gsmf)",
+     "Qualquer que seja o valor do ganho de malha fechada K, um ramo do lugar das raízes ainda "
+     "permanece do lado direito (região instável) do plano s."), _FIG, "Fig. 24",
+    "closed-loop root locus: the listing's command and what the text says it shows")
+FIG26_LISTING = Published(
+    ("Apêndice IV", "poloProjeto(OS, Ta); pzmap(gs)",
+     "A inclinação da reta vermelha está associada ao fator de amortecimento para um sobre-sinal "
+     "de 10% e o polo desejado é o asterisco preto."), _FIG, "Fig. 26",
+    "design pole on the pole-zero map: the listing's command and what the text says it shows")
+FIG28_LISTING = Published(
+    ("Apêndice IV", "zcd = zeroCompensador(gs, Pd); gpd = (s + zcd); gspd = gs*gpd; rlocus(feedback(gspd, 1))",
+     "O círculo formado pela adição do zero do controlador PD possibilita a estabilidade do sistema "
+     "ao aplicar um ganho (K_PD) tal que o sistema opere na região desejada."), _FIG, "Fig. 28",
+    "root locus with the PD zero: the listing's command and what the text says it shows")
+FIG29_LISTING = Published(
+    ("Apêndice IV", "gspdmf = feedback(Kcd*gspd, 1); rlocus(gspdmf)",
+     "Pode-se observar que não existem polos do lado direito do plano s, ou seja, o sistema está "
+     "estável, e aplicando o ganho K_PD, o sistema pode operar de acordo com os requisitos de projeto."),
+    _FIG, "Fig. 29", "root locus with the PD and its gain: the listing's command and what the text says it shows")
+FIG30_LISTING = Published(
+    ("Apêndice IV", "step(gspdmf, 'r'); axis([0 1 -1 3])",
+     "o sistema tem um pico no início do pulso que vai se estabilizando, e que em até 0,5s depois da "
+     "entrada degrau o sistema já está estabilizado."), _FIG, "Fig. 30",
+    "step response with the PD: the listing's command and what the text says it shows")
+FIG31_LISTING = Published(
+    ("Apêndice IV", "gpi = (s + zci)/s; gspid = gpi*gspd; rlocus(feedback(gspid, 1))",
+     "O lugar das raízes é bem parecido com o da Figura 28, do sistema com compensação PD, a "
+     "diferença é que o controlador PI adicionou um polo na origem anulando o zero da função, e "
+     "adicionou outro zero em 0,1, próximo a origem"), _FIG, "Fig. 31",
+    "root locus with the PI: the listing's command and what the text says it shows")
+FIG33_LISTING = Published(
+    ("Apêndices IV and X", "gpid = K*(s + zci)*(s + zcd) / s; gpidgs = feedback(gpid*gs, 1); rlocus(gpidgs)",
+     "O gráfico do lugar das raízes do sistema completo adicionando as constantes do controlador PID "
+     "é mostrado na Figura 33. A função de transferência do sistema em malha fechada é mostrada na "
+     "Equação (89)."), _FIG, "Fig. 33",
+    "root locus of the whole PID loop: the listing's command and what the text says it shows")
+FIG34_LISTING = Published(
+    ("Apêndice IV", "step(gpidgs, 'r'); axis([0 1 -1 3])",
+     "A resposta do sistema ao degrau com o controlador PID é mostrado na Figura 34."), _FIG, "Fig. 34",
+    "step response with the PID: the listing's command and what the text says it shows "
+    "(the requirements it is to meet are Section 5.3's)")
+
 # ------------------------------------------------------------------ Section 5.4: the discrete PID
 #: Section 5.4: T_a = 5 ms, the program's execution time (also Eq. (102)'s).
 SECTION_5_4_SAMPLE_TIME = Published(0.005, "s", "Section 5.4", "sample time T_a")
@@ -171,6 +235,13 @@ APPENDIX_XI_PULSES_PER_SPEED_UNIT = Published(25.0, "pulse/s", "Apêndice XI",
 # ------------------------------------------------------------------ Chapter 7: results
 #: Section 7.2 on Fig. 43: released at about 3 degrees.
 FIG43_RELEASE_ANGLE = Published(3.0, "deg", "Fig. 43", "tilt the robot is released from")
+FIG43_LISTING = Published(
+    ("Apêndice IX", "gsD = c2d(gs, Ts, 'tustin'); gpidD = c2d(gpid, Ts, 'tustin'); "
+     "step(feedback(gpidD*gsD, 1), length(currentAngle)*Ts, 'r')",
+     "Utilizando o controlador PID projetado, o pêndulo se equilibra com pequenas oscilações e com "
+     "tempo de acomodação dentro do tempo determinado, entretanto ocorreu um sobre-sinal maior que o "
+     "projetado, mas logo é estabilizado."), ("", "", ""), "Fig. 43",
+    "simulated curve (red) beside the prototype's: the listing's command and what the text says")
 #: Section 7.2 on Fig. 45: started close to 5 degrees, set-point changed every 2 s.
 FIG45_START_ANGLE = Published(5.0, "deg", "Fig. 45", "tilt the robot is started from")
 FIG45_SETPOINT_PERIOD = Published(2.0, "s", "Fig. 45", "period of the programmed set-point changes")
