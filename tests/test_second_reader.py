@@ -5,11 +5,12 @@ in ``book/*.md`` must be one of:
 
 * glued (``{glue:text}`name:fmt```: the role is removed before scanning);
 * a number a source prints (any :class:`coursekit.sources.Published` value of cintra2021 or
-  teles2019, in its own unit, or in ms for a time in s, or in % for a fraction, as printed or
-  rounded to the digits typed), since the audit gives each of them a verdict;
-* the angle condition's 180 and 360 degrees, and a Python version;
+  teles2019, in its own unit, or in ms for a time in s, in g for a mass in kg, or in % for a
+  fraction, as printed or rounded to the digits typed), since the audit gives each of them a verdict;
+* the angle condition's 180 and 360 degrees, the 180/π of a conversion, and a Python version;
 * a label: an equation, table, section, figure, appendix or listing number, a year, an
-  exercise id, a heading's number;
+  exercise id or label, a directive's argument, a heading's number, a part number (MPU-6050), a
+  subscript (``s_{1,2}``);
 * or listed in ``tests/typed_numbers.json``, the known backlog of typed numbers, by page.
 
 The backlog may only shrink: the test fails on a typed number that is not in it (a new one)
@@ -18,6 +19,12 @@ significant digit (``1/8 step``, ``s = -1``, ``5 ms``) are not scanned: they are
 parameters of a question more often than its results. Code, inline code, math roles and MyST
 references are not prose and are not scanned; inline math (``$...$``) is, because a reader
 reads it as a statement.
+
+The second half (:func:`unnamed_hidden_poles`): in the robot's chapters, whose PID loops all
+cancel the plant's zero at ``s = 0`` with the integrator's pole, a sentence that calls such a
+loop stable must say what is left out, in the same paragraph: the hidden pole (or the
+cancellation, the drift, ``z = 1``, ``s = 0``), "as seen from the tilt", or a reference to the
+section that explains it (``sec-dpid-hidden-pole``).
 """
 
 from __future__ import annotations
@@ -53,6 +60,11 @@ _NOT_PROSE = [
     re.compile(r"\bch\d+\.ex\d+\b"),
     re.compile(r"\bPython\s+\d+\.\d+"),
     re.compile(r"-?\b(?:180|360)\s*(?:°|\^\\circ|deg|\(\\mathrm\{mod\}|\\pmod|\(mod)"),   # the angle condition's constants
+    re.compile(r"\b180\s*/\s*\\pi|\\pi\s*/\s*180"),                       # degrees per radian
+    re.compile(r"\bMPU-\d+"),                                                 # a part number
+    re.compile(r"_\{[\d,]+\}"),                                              # subscripts: s_{1,2}
+    re.compile(r"^:::\{[a-z-]+\}.*$", re.M),                                  # a directive's line: its argument is a label
+    re.compile(r"\bex-[a-z0-9-]+"),                                           # exercise labels
 ]
 _NUMBER = re.compile(r"(?<![\w.])-?\d+(?:[.,]\d+)?(?![\w.]*\d)")
 
@@ -85,7 +97,8 @@ def _source_values() -> list[float]:
                 units = obj.unit if isinstance(obj.unit, tuple) else None
                 for k, x in enumerate(flat(obj.value)):
                     unit = units[k] if units is not None and k < len(units) else obj.unit
-                    scales = [1.0] + ([1000.0] if unit == "s" else []) + ([100.0] if unit == "" else [])
+                    scales = ([1.0] + ([1000.0] if unit in ("s", "kg") else [])   # ms, g
+                              + ([100.0] if unit == "" else []))
                     out += [s * x for s in scales] + [-s * x for s in scales]
     return out
 
@@ -149,3 +162,42 @@ def test_typed_numbers_in_prose_are_only_the_known_backlog_and_it_only_shrinks()
 
 if __name__ == "__main__":  # pragma: no cover - regenerate the backlog: python tests/test_second_reader.py
     BACKLOG_FILE.write_text(json.dumps(page_inventory(), indent=1, ensure_ascii=False) + "\n", encoding="utf-8")
+
+
+# ---------------------------------------------------------------- stability words and hidden poles
+#: The chapters whose loops are the robot's PID loops (the integrator cancels the plant's zero).
+ROBOT_LOOP_CHAPTERS = sorted((ROOT / "notebooks").glob("0[4-8]_*.ipynb"))
+_POSITIVE = re.compile(r"(?<![Uu]n)(?<!not )(?<!never )\b(?:is|are|stays|remains|becomes) (?:\*{1,2})?stable\b")
+_NEGATED = re.compile(r"\b(?:No|no|none|not|never|Nothing)\b[^.]*$")
+_OTHER_LOOPS = re.compile(r"propeller|report|teles2019|LQR|state feedback|state-feedback", re.I)
+_NAMED = re.compile(r"hidden|as seen from the tilt|cancel|z = 1|s = 0|drift|sec-dpid-hidden-pole")
+
+
+def unnamed_hidden_poles(text: str) -> list[str]:
+    """The sentences of ``text`` that call a loop stable in a paragraph that does not say which pole
+    it leaves out (see the module doc). Paragraphs about the propeller or a state-feedback loop,
+    which hide no pole, are skipped."""
+    out = []
+    for para in re.split(r"\n\s*\n", text):
+        if _OTHER_LOOPS.search(para) or _NAMED.search(para):
+            continue
+        for m in _POSITIVE.finditer(para):
+            start = max(para.rfind(". ", 0, m.start()), para.rfind("\n-", 0, m.start()), 0)
+            if not _NEGATED.search(para[start:m.start()]):
+                out.append(" ".join(para[start:m.end() + 40].split()))
+    return out
+
+
+def test_the_hidden_pole_check_finds_an_unnamed_stable_loop():
+    assert unnamed_hidden_poles("The PID loop is stable, with poles at -8 +- j10.9.") != []
+    assert unnamed_hidden_poles("The loop is stable as seen from the tilt.") == []
+    assert unnamed_hidden_poles("No version is stable at 5 ms.") == []
+    assert unnamed_hidden_poles("The loop is unstable.") == []
+    assert unnamed_hidden_poles("The propeller loop is stable.") == []
+    assert unnamed_hidden_poles("The loop is stable.\n\nIts pole at s = 0 is hidden.") != []
+
+
+@pytest.mark.parametrize("path", ROBOT_LOOP_CHAPTERS, ids=lambda p: p.name)
+def test_every_stable_robot_loop_says_what_it_leaves_out(path):
+    found = [s for text in _markdown(path) for s in unnamed_hidden_poles(text)]
+    assert found == [], f"{path.name}: a loop called stable without naming its hidden pole: {found}"
