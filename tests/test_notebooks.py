@@ -107,7 +107,7 @@ def test_nbval_fails_on_stale_outputs_and_keeps_only_passing_notebooks(tmp_path:
     assert proc.returncode == 1, proc.stdout[-3000:]
     # exactly the one cell whose stored output was edited fails
     assert f"1 failed, {n_stale - 1 + 2} passed" in proc.stdout, proc.stdout[-3000:]
-    assert "stale.ipynb::Cell 2" in proc.stdout, proc.stdout[-3000:]
+    assert f"stale.ipynb::Cell {n_stale - 1}" in proc.stdout, proc.stdout[-3000:]   # the last code cell kept
 
     assert not old.exists()                                   # the old copy is gone,
     failed = booktools.read_record(book, "notebooks/stale.ipynb")  # and the record says why

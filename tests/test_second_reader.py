@@ -201,3 +201,18 @@ def test_the_hidden_pole_check_finds_an_unnamed_stable_loop():
 def test_every_stable_robot_loop_says_what_it_leaves_out(path):
     found = [s for text in _markdown(path) for s in unnamed_hidden_poles(text)]
     assert found == [], f"{path.name}: a loop called stable without naming its hidden pole: {found}"
+
+
+# ---------------------------------------------------------------- displayed formulas
+def test_no_display_formula_is_typed():
+    """A displayed formula is glued (``{glue:math}``) from :mod:`coursekit.views.formulas`, whose
+    expressions the claims ``course.formula.*`` check against their derivations; none is typed as
+    ``$$ ... $$`` (``tests/test_formulas.py`` checks the glue)."""
+    typed = {}
+    for path in [*NOTEBOOKS, *PAGES]:
+        for text in _markdown(path):
+            prose = re.sub(r"```.*?```", " ", text, flags=re.S)
+            if "$$" in prose or "```{math}" in text:
+                typed.setdefault(str(path.relative_to(ROOT)), 0)
+                typed[str(path.relative_to(ROOT))] += prose.count("$$") // 2 + text.count("```{math}")
+    assert typed == {}

@@ -17,6 +17,8 @@ that produced the number the book shows:
   ``x'' = g_eff theta`` from the linearized model (``studies.balancing.ground_acceleration_gain``);
   recomputed on the nonlinear twin as acceleration divided by the tilt actually held, for leans of
   0.5 to 3 degrees (it used to say ``g tan theta``, twice too much for this robot).
+* ``course.formula.<name>``: every formula a chapter displays (:mod:`coursekit.models.formulas`),
+  glued from its SymPy expression and checked symbolically against an independent derivation.
 """
 
 from __future__ import annotations
@@ -29,10 +31,27 @@ import sympy as sp
 
 from coursekit.claims import Claim, Tolerance
 from coursekit.design import pid_forms
+from coursekit.models import formulas
 from coursekit.plants import ROBOT
 from coursekit.sources.cintra2021 import EQS86_88_PID_GAINS
 
 _COURSE = "course2026"
+#: Where each displayed formula is shown: the chapter and the equation's label.
+FORMULA_PAGES = {
+    "chassis_rectangle": ("Chapter 1, eq-jp-rectangle",
+                          "the integral of (u^2 + v^2) dm over a uniform L x H plate"),
+    "propeller_torque_balance": ("Chapter 1, eq-prop-balance",
+                                 "the first Taylor term of the arm's nonlinear equation of motion about 0"),
+    "propeller_matching": ("Chapter 1, eq-prop-j-c",
+                           "matching the transfer function with the standard second-order form"),
+    "damping_from_overshoot": ("Chapter 5, eq-rl-damping",
+                               "solving OS/100 = exp(-pi zeta / sqrt(1 - zeta^2)) for zeta"),
+    "fast_sampled_pole": ("Chapter 6, eq-dpid-fast-pole",
+                          "solving 1 + (b T/(z - 1)) (K_d/T)(z - 1)/z = 0 for z"),
+    "pid_characteristic_polynomial": ("Chapter 6, eq-dpid-char-poly",
+                                      "den_C den_G + num_C num_G of the PID on b s/(s^2 - a), divided by "
+                                      "the shared factor s"),
+}
 #: The leans (deg) at which chapter 7's table checks the held-lean law.
 LEANS = (0.5, 1.0, 2.0, 3.0)
 
@@ -127,4 +146,12 @@ def claims() -> list[Claim]:
         verdict="reproduced",
         note="The nonlinear twin's acceleration over the tilt it actually holds is g_eff within 2 %; the "
              "chapter used to say g tan(theta), about twice as much for this robot."))
+    for name, (where, derivation) in FORMULA_PAGES.items():
+        out.append(Claim(
+            id=f"course.formula.{name}", source=_COURSE, where=where,
+            quantity=f"the displayed formula {name.replace('_', ' ')}, against its derivation",
+            published=formulas.latex(name), unit="",
+            recompute=lambda n=name: formulas.agrees(n),
+            compare=lambda _p, r: r is True, verdict="reproduced",
+            note=f"The glued expression is, symbolically, what {derivation} gives."))
     return out

@@ -503,6 +503,7 @@ _LATEX_ORDER = (
     (r"\delta\dot{\theta} c", r"c \delta\dot{\theta}"),
     (r"\dot{\theta} c", r"c \dot{\theta}"),
     (r"L g m", r"m g L"),
+    (r"J \ddot{\theta} + L \theta g m + c \dot{\theta}", r"J \ddot{\theta} + c \dot{\theta} + m g L \theta"),
 )
 
 
