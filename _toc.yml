@@ -28,5 +28,6 @@ parts:
       - file: notebooks/10_propeller_tuning
   - caption: Reference
     chapters:
+      - file: book/glossary
       - file: book/errata
       - file: book/bibliography

@@ -356,6 +356,13 @@ def test_lab_runs_the_same_module_live(chromium):
             page.mouse.move(float(at["x"]) - 12.0, float(at["y"]), steps=3)
             page.wait_for_function(changed, arg=[root, "pd_zero", start], timeout=deadline)
             page.mouse.up()
+            # the drag's last moves may still be queued for an animation frame: wait until two
+            # frames in a row see the same zero (polling is per frame), then read it
+            page.wait_for_function(f"""([sel]) => {{
+                const v = ({_API})(sel).params().pd_zero, last = window.__ckLastZero;
+                window.__ckLastZero = v;
+                return last === v;
+            }}""", arg=[root], timeout=deadline)
             dragged = page.evaluate(param, [root, "pd_zero"])
             assert abs(dragged - start) > 1e-3                       # the zero moved on the s-plane
             # Python reads the dragged value (the page's state reaches the kernel before the cell)
