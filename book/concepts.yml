@@ -2,7 +2,7 @@
 #
 # tests/test_concepts.py reads this file with the book's order from _toc.yml and checks that
 #  - every chapter is listed, and a concept is taught by one chapter at most (one that no chapter
-#    teaches yet, such as the Nyquist plot, makes each of its uses a violation);
+#    teaches yet makes each of its uses a violation);
 #  - a chapter's `uses` holds every concept whose `signs` (regular expressions, case-insensitive)
 #    occur in its prose or code, outside the sentences that only point to another chapter
 #    ({doc} or {ref} links) and outside the exercises' solutions; a declared use must be a concept;
@@ -219,20 +219,20 @@ chapters:
     teaches: [complementary-filter, specific-force, quantization]
     uses: [difference-equation, linearization, pid, sample-time, step-metrics, z-plane]
   notebooks/08_balancing:
-    teaches: [lqr, brysons-rule, estimator, system-type, nyquist-frequency]
-    uses: [angle-condition, bode, closed-loop, complementary-filter, controllability,
-           crossover, gain-margin, hidden-pole, linearization, magnitude-condition, nyquist-plot,
-           pid, root-locus, sample-time, second-order-system, sensitivity, state-space,
-           steady-state-error, step-metrics, transfer-function, z-plane, zero-order-hold]
+    teaches: [lqr, brysons-rule, estimator, system-type, nyquist-frequency, bode, gain-margin,
+              crossover, nyquist-plot, sensitivity]
+    uses: [angle-condition, closed-loop, complementary-filter, controllability, hidden-pole,
+           linearization, magnitude-condition, pid, poles-stability, root-locus, sample-time,
+           second-order-system, state-space, steady-state-error, step-metrics,
+           transfer-function, z-plane, zero-order-hold]
   notebooks/09_propeller_model:
     teaches: [state-space]
     uses: [closed-loop, laplace, linearization, pid, pole-placement, poles-stability,
            sample-time, second-order-system, step-metrics, transfer-function]
   notebooks/10_propeller_tuning:
-    teaches: [bode, gain-margin, crossover, ziegler-nichols, pole-placement, lead-lag,
-              controllability]
-    uses: [closed-loop, pid, poles-stability, root-locus, sample-time, second-order-system,
-           steady-state-error, step-metrics, z-plane]
+    teaches: [ziegler-nichols, pole-placement, lead-lag, controllability]
+    uses: [bode, closed-loop, crossover, gain-margin, pid, poles-stability, root-locus,
+           sample-time, second-order-system, steady-state-error, step-metrics, z-plane]
 
 # chapter: the concepts it uses before any chapter teaches them (the reordering's backlog;
 # it only shrinks, see the top)
@@ -243,6 +243,5 @@ known_order_violations:
   notebooks/04_twip_open_closed_loop: [hidden-pole, sample-time, z-plane, zero-order-hold]
   notebooks/05_root_locus_design: [sample-time, zero-order-hold]
   notebooks/06_discrete_pid: [pole-placement]
-  notebooks/08_balancing: [bode, controllability, crossover, gain-margin, nyquist-plot, sensitivity,
-                          state-space]
+  notebooks/08_balancing: [controllability, state-space]
   notebooks/09_propeller_model: [pole-placement]

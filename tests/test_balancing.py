@@ -241,3 +241,39 @@ def test_state_feedback_law_keeps_ten_significant_digits_and_sums_in_order() -> 
     assert laws._kept([1.000526])[0] == 1.000526                     # short decimals unchanged
     assert laws._dot([1e16, 1.0, -1e16], [1.0, 1.0, 1.0]) == 0.0     # left to right, as the C loop
     assert math.isinf(laws._kept([math.inf])[0])
+
+
+# ---------------------------------------------------------------- the Nyquist count (chapter 8, 8.2)
+def test_the_nyquist_count_matches_the_closed_loop_poles_for_every_pid_design() -> None:
+    """Z = N + P from python-control's encirclement count equals the closed loop's right-half-plane
+    poles, counted directly; the balancing designs go round -1 once counter-clockwise."""
+    for design in bl.PID_DESIGNS:
+        c = bl.nyquist_count(design)
+        assert c.open_loop_unstable == 1                                   # the fall
+        assert c.closed_loop_unstable == len(bl.closed_loop_unstable_poles(design))
+        L = bl.reduced_loop(design)
+        assert not np.any(np.isclose(control.poles(L), 0.0))               # the pole at s = 0 is cancelled
+    assert bl.nyquist_count("root-locus redesign").encirclements == -1
+    thesis = bl.nyquist_count("thesis PID")
+    assert (thesis.encirclements, thesis.closed_loop_unstable) == (0, 1)
+    (pole,) = bl.closed_loop_unstable_poles("thesis PID")
+    L = bl.reduced_loop("thesis PID")
+    assert abs(complex(1 + L(pole))) < 1e-6 * abs(pole)                      # a root of 1 + L
+
+
+def test_the_nyquist_count_refuses_a_loop_it_cannot_reduce() -> None:
+    with pytest.raises(ValueError, match="design"):
+        bl.reduced_loop("LQR")
+    with pytest.raises(ValueError, match="design"):
+        bl.nyquist_count("no such design")
+
+
+def test_the_nyquist_figure_titles_carry_the_count() -> None:
+    import matplotlib
+
+    matplotlib.use("Agg")
+    from coursekit.views.figures.balancing import nyquist_count_figure
+
+    fig = nyquist_count_figure({d: (bl.reduced_loop(d), bl.nyquist_count(d)) for d in ("root-locus redesign", "thesis PID")})
+    titles = [ax.get_title() for ax in fig.axes]
+    assert "P = 1, N = -1, Z = N + P = 0" in titles[0] and "Z = N + P = 1" in titles[1]

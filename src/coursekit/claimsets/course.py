@@ -17,6 +17,10 @@ that produced the number the book shows:
   ``x'' = g_eff theta`` from the linearized model (``studies.balancing.ground_acceleration_gain``);
   recomputed on the nonlinear twin as acceleration divided by the tilt actually held, for leans of
   0.5 to 3 degrees (it used to say ``g tan theta``, twice too much for this robot).
+* ``course.ch8.nyquist.<design>``: chapter 8's Nyquist count ``Z = N + P`` (python-control's
+  ``nyquist_response`` counts N), against the number of right-half-plane poles of the closed loop
+  computed directly (``control.feedback``), on the loop the tilt sees (the pole at ``s = 0`` that
+  the integrator and the plant's zero share is cancelled, and named in the chapter).
 * ``course.formula.<name>``: every formula a chapter displays (:mod:`coursekit.models.formulas`),
   glued from its SymPy expression and checked symbolically against an independent derivation.
 """
@@ -99,6 +103,20 @@ def constant_term_gain(design: str) -> float:
     return float(-den[-1] / num[-1])
 
 
+def nyquist_z(design: str) -> int:
+    """Z = N + P of chapter 8's Nyquist count for ``design``."""
+    from coursekit.studies import balancing as bl
+
+    return bl.nyquist_count(design).closed_loop_unstable
+
+
+def closed_loop_rhp_count(design: str) -> int:
+    """The right-half-plane poles of the reduced closed loop, counted from its poles."""
+    from coursekit.studies import balancing as bl
+
+    return len(bl.closed_loop_unstable_poles(design))
+
+
 def model_g_eff() -> float:
     from coursekit.studies import balancing as bl
 
@@ -146,6 +164,18 @@ def claims() -> list[Claim]:
         verdict="reproduced",
         note="The nonlinear twin's acceleration over the tilt it actually holds is g_eff within 2 %; the "
              "chapter used to say g tan(theta), about twice as much for this robot."))
+    for design, key in (("thesis PID", "thesis_pid"), ("root-locus redesign", "redesign"),
+                        ("firmware gains", "firmware")):
+        out.append(Claim(
+            id=f"course.ch8.nyquist.{key}", source=_COURSE, where="Chapter 8, Section 8.2",
+            quantity=f"closed-loop poles in the right half-plane of the {design} on the course's plant, "
+                     "Z = N + P from the Nyquist plot",
+            published=nyquist_z(design), unit="",
+            recompute=lambda d=design: closed_loop_rhp_count(d), tolerance=Tolerance(abs=0.0),
+            verdict="reproduced",
+            note="The count of encirclements and the open loop's unstable poles give the closed loop's "
+                 "unstable poles that the closed loop's own poles show; the hidden pole at s = 0 is left "
+                 "out of both."))
     for name, (where, derivation) in FORMULA_PAGES.items():
         out.append(Claim(
             id=f"course.formula.{name}", source=_COURSE, where=where,

@@ -69,6 +69,23 @@ def _zero_shift_mistakes() -> dict[str, float]:
     }
 
 
+def _nyquist_z() -> float:
+    from coursekit.studies import balancing as bl
+
+    return float(bl.nyquist_count("thesis PID").closed_loop_unstable)
+
+
+def _nyquist_mistakes() -> dict[str, float]:
+    from coursekit.studies import balancing as bl
+
+    c = bl.nyquist_count("thesis PID")
+    return {
+        "N alone: no encirclement read as a stable loop": float(c.encirclements),
+        "Z = N - P, the sign of P turned": float(c.encirclements - c.open_loop_unstable),
+        "the pole at s = 0 counted as a second unstable pole": float(c.closed_loop_unstable + 1),
+    }
+
+
 #: Chapter 8's exercises, in the order the chapter asks them.
 EXERCISES: list[Exercise] = [
     Exercise(
@@ -97,5 +114,19 @@ EXERCISES: list[Exercise] = [
         kind="change-parameter",
         rel_tol=1e-4,
         mistakes=_slowest_lqr_mistakes,
+    ),
+    Exercise(
+        id="ch8.ex3",
+        question="Apply the Nyquist criterion to the thesis's PID (Eqs. (86)-(88), with the chapter's derivative "
+                 "filter) on the course's plant: with the loop bl.reduced_loop(\"thesis PID\"), count the "
+                 "clockwise encirclements N of -1 and the open loop's poles P in the right half-plane. How many "
+                 "closed-loop poles are in the right half-plane?",
+        answer=_nyquist_z,
+        hint="control.nyquist_response(L).count is N (clockwise, as the criterion counts); P is the number of "
+             "poles of L with a positive real part; the criterion says Z = N + P. A curve that does not go round "
+             "-1 is not a stable loop when the open loop is unstable.",
+        kind="compute",
+        abs_tol=1e-9,
+        mistakes=_nyquist_mistakes,
     ),
 ]

@@ -55,7 +55,7 @@ __all__ = [
 #: The course's firmware engages below this tilt, degrees (the listing: 5).
 COURSE_ENGAGE_ANGLE = 10.0
 #: The derivative filter's time constant of the redesign, s (its pole at 100 rad/s, below the
-#: 628 rad/s Nyquist rate of a 5 ms loop).
+#: 628 rad/s Nyquist frequency of a 5 ms loop).
 RL_TAU = 0.01
 #: Outer-loop bandwidth = inner natural frequency / this.
 BANDWIDTH_SEPARATION = 10.0
@@ -322,6 +322,44 @@ def loop_at_input(design: str, sample_time: float | None = None) -> Any:
     if sample_time is None:
         return pid.transfer_function() * plant()
     return pid.discrete(sample_time) * control.sample_system(plant(), sample_time, "zoh")
+
+
+#: The designs whose continuous loop is a transfer function (the LQR's is a state-space model).
+PID_DESIGNS = ("thesis PID", "root-locus redesign", "cascade", "firmware gains")
+
+
+@dataclass(frozen=True)
+class NyquistCount:
+    """The Nyquist criterion on a continuous loop ``L``: ``Z = N + P``."""
+
+    open_loop_unstable: int       # P: poles of L in the right half-plane
+    encirclements: int            # N: clockwise encirclements of -1 by L(jw), w from -inf to +inf
+
+    @property
+    def closed_loop_unstable(self) -> int:
+        """Z = N + P: the closed loop's poles in the right half-plane."""
+        return self.encirclements + self.open_loop_unstable
+
+
+def reduced_loop(design: str) -> control.TransferFunction:
+    """The continuous loop of a PID ``design`` at the plant input, with the pole and zero at ``s = 0``
+    that the integrator and the plant share cancelled (``control.minreal``): what the tilt sees. The
+    cancelled pole is the hidden pole, the wheels' drift, which the Nyquist count leaves out."""
+    validators.choice("design", design, PID_DESIGNS)
+    return control.minreal(loop_at_input(design, None), tol=1e-9, verbose=False)
+
+
+def nyquist_count(design: str) -> NyquistCount:
+    """P and N for the reduced loop of ``design`` (python-control's ``nyquist_response`` counts N)."""
+    L = reduced_loop(design)
+    P = int(np.sum(np.real(control.poles(L)) > 0.0))
+    return NyquistCount(P, int(control.nyquist_response(L).count))
+
+
+def closed_loop_unstable_poles(design: str) -> list[complex]:
+    """The poles of the reduced closed loop ``L/(1 + L)`` in the right half-plane, largest first."""
+    poles = control.poles(control.feedback(reduced_loop(design), 1))
+    return sorted((complex(p) for p in poles if p.real > 0.0), key=lambda p: -p.real)
 
 
 def margins(design: str, sample_time: float | None = _T) -> Margins:

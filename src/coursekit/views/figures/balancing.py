@@ -15,7 +15,7 @@ from coursekit.design.redesign import Redesign, SampledCheck
 from coursekit.studies.balancing import Comparison, Margins
 from coursekit.views.tables import Table
 
-__all__ = ["comparison_table", "frequency_figure", "margins_table", "redesign_figure"]
+__all__ = ["comparison_table", "frequency_figure", "margins_table", "nyquist_count_figure", "redesign_figure"]
 
 
 def redesign_figure(design: Redesign, check: SampledCheck, plant: control.TransferFunction,
@@ -80,6 +80,38 @@ def frequency_figure(loops: Mapping[str, Any]) -> Figure:
     axes[2].set_xlabel("Re L")
     axes[2].set_ylabel("Im L")
     axes[2].set_title("Nyquist (zoomed on -1)")
+    fig.tight_layout()
+    return fig
+
+
+def nyquist_count_figure(designs: Mapping[str, Any]) -> Figure:
+    """One Nyquist plot per loop (``{title: (L, NyquistCount)}``), zoomed on -1, with the count of the
+    criterion in its title: P open-loop poles in the right half-plane, N clockwise encirclements of -1,
+    Z = N + P closed-loop poles there. Solid: w > 0, dotted: w < 0; arrows point the way w increases."""
+    fig, axes = plt.subplots(1, len(designs), figsize=(5.2 * len(designs), 4.4), squeeze=False)
+    for ax, (title, (L, count)) in zip(axes[0], designs.items()):
+        w = np.geomspace(1e-3, 1e4, 4000)
+        resp = np.asarray(L(1j * w)).reshape(-1)
+        ax.plot(resp.real, resp.imag, color="C0", label="$\\omega > 0$")
+        ax.plot(resp.real, -resp.imag, color="C0", ls=":", label="$\\omega < 0$")
+        left = min(-4.0, 1.15 * float(np.real(L(0.0)))) if np.isfinite(L(0.0)) else -4.0
+        half = (2.0 - left) / 2.0
+        shown = np.flatnonzero((resp.real > left) & (np.abs(resp.imag) < half))
+        for k in shown[[len(shown) // 3, 2 * len(shown) // 3]] if shown.size > 10 else []:
+            ax.annotate("", xy=(resp.real[k + 3], resp.imag[k + 3]), xytext=(resp.real[k], resp.imag[k]),
+                        arrowprops={"arrowstyle": "-|>", "color": "C0", "lw": 1.5})   # the way w increases
+        ax.plot([-1], [0], "r+", ms=14, mew=2.5)
+        ax.annotate("$-1$", (-1, 0), xytext=(-22, 8), textcoords="offset points", color="r", fontsize=11)
+        ax.set_xlim(left, 2.0)
+        ax.set_ylim(-half, half)
+        ax.set_aspect("equal")
+        ax.axhline(0, color="0.7", lw=0.6)
+        ax.axvline(0, color="0.7", lw=0.6)
+        ax.set_xlabel("Re L(jw)", fontsize=11)
+        ax.set_ylabel("Im L(jw)", fontsize=11)
+        ax.set_title(f"{title}\nP = {count.open_loop_unstable}, N = {count.encirclements}, "
+                     f"Z = N + P = {count.closed_loop_unstable}", fontsize=11)
+        ax.legend(fontsize=9, loc="lower left")
     fig.tight_layout()
     return fig
 
