@@ -202,19 +202,22 @@ chapters:
     teaches: [newton-euler, lagrange]
     uses: [linearization, transfer-function]
   notebooks/03_twip_linearization:
-    teaches: [linearization, laplace, transfer-function]
-    uses: [closed-loop, difference-equation, pid, sample-time]
+    teaches: [linearization, laplace, transfer-function, closed-loop, pid, zero-order-hold,
+              z-plane, sample-time, difference-equation]
+    uses: []
   notebooks/04_twip_open_closed_loop:
-    teaches: [poles-stability, closed-loop, pid, root-locus]
-    uses: [hidden-pole, laplace, sample-time, transfer-function, z-plane, zero-order-hold]
+    teaches: [poles-stability, root-locus]
+    uses: [closed-loop, hidden-pole, laplace, pid, sample-time, transfer-function, z-plane,
+           zero-order-hold]
   notebooks/05_root_locus_design:
     teaches: [angle-condition, magnitude-condition, step-metrics, steady-state-error, biproper,
               relative-degree, hidden-pole]
     uses: [closed-loop, pid, poles-stability, root-locus, sample-time, second-order-system,
            zero-order-hold]
   notebooks/06_discrete_pid:
-    teaches: [zero-order-hold, z-plane, sample-time, tustin, difference-equation]
-    uses: [closed-loop, hidden-pole, pid, pole-placement, relative-degree, step-metrics]
+    teaches: [tustin]
+    uses: [closed-loop, difference-equation, hidden-pole, pid, pole-placement, relative-degree,
+           sample-time, step-metrics, z-plane, zero-order-hold]
   notebooks/07_firmware_twin:
     teaches: [complementary-filter, specific-force, quantization]
     uses: [difference-equation, linearization, pid, sample-time, step-metrics, z-plane]
@@ -239,9 +242,7 @@ chapters:
 known_order_violations:
   notebooks/01_two_plants: [closed-loop, linearization, transfer-function]
   notebooks/02_twip_newton_euler: [linearization, transfer-function]
-  notebooks/03_twip_linearization: [closed-loop, difference-equation, pid, sample-time]
-  notebooks/04_twip_open_closed_loop: [hidden-pole, sample-time, z-plane, zero-order-hold]
-  notebooks/05_root_locus_design: [sample-time, zero-order-hold]
+  notebooks/04_twip_open_closed_loop: [hidden-pole]
   notebooks/06_discrete_pid: [pole-placement]
   notebooks/08_balancing: [controllability, state-space]
   notebooks/09_propeller_model: [pole-placement]

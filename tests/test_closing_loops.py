@@ -323,3 +323,45 @@ def test_published_figures() -> None:
     assert f14.summary().startswith("**The report's Figure 14** (Section 4.3).")
     assert "cannot be recomputed" in f43.summary() and "cannot be recomputed" not in f14.summary()
     assert all(not cl.FIGURES[k].recoverable and cl.FIGURES[k].why for k in ("fig43", "fig44", "fig45", "fig46"))
+
+
+# ---------------------------------------------------------------- chapter 3's sampled-loop primer
+def test_growth_per_sample_is_the_zoh_plants_pole():
+    import math
+
+    import control
+
+    from coursekit.plants import ROBOT
+    from coursekit.studies.sampling import growth_per_sample, held_samples
+
+    G = ROBOT.transfer_function("corrected")
+    p = float(max(control.poles(G).real))
+    zoh = max(abs(control.poles(control.sample_system(G, 0.005, "zoh"))))
+    assert growth_per_sample(p, 0.005) == pytest.approx(zoh, rel=1e-12)
+    assert growth_per_sample(-p, 0.005) < 1 < growth_per_sample(p, 0.005)
+    t, y = held_samples(p, 0.05, 0.5)
+    assert len(t) == 11 and t[-1] == pytest.approx(0.5)
+    assert y == pytest.approx([math.exp(p * tk) for tk in t], rel=1e-12)
+
+
+@pytest.mark.parametrize("call, name", [
+    (lambda f: f.growth_per_sample(6.5, 0.0), "sample_time"),
+    (lambda f: f.growth_per_sample(float("nan"), 0.005), "pole"),
+    (lambda f: f.held_samples(6.5, 0.05, 0.01), "t_end"),
+    (lambda f: f.held_samples(6.5, -0.05, 1.0), "sample_time"),
+])
+def test_the_primer_refuses_bad_input(call, name):
+    from coursekit.studies import sampling as f
+
+    with pytest.raises(ValueError, match=name):
+        call(f)
+
+
+def test_the_primer_figure_shows_the_growth_per_sample():
+    import matplotlib
+
+    matplotlib.use("Agg")
+    from coursekit.views.figures.closing_loops import hold_primer_figure
+
+    fig = hold_primer_figure(6.49, 0.05, 0.5)
+    assert "z = e^(pT) = 1.383" in fig.axes[0].get_title()

@@ -17,6 +17,9 @@ that produced the number the book shows:
   ``x'' = g_eff theta`` from the linearized model (``studies.balancing.ground_acceleration_gain``);
   recomputed on the nonlinear twin as acceleration divided by the tilt actually held, for leans of
   0.5 to 3 degrees (it used to say ``g tan theta``, twice too much for this robot).
+* ``course.ch3.primer.growth_per_sample``: chapter 3's sampled-loop primer says a mode ``e^{p t}``
+  read every ``T`` is ``z^k`` with ``z = e^{p T}``; recomputed as the largest pole of the corrected
+  plant held and sampled at 5 ms (``control.sample_system``, zero-order hold).
 * ``course.ch8.nyquist.<design>``: chapter 8's Nyquist count ``Z = N + P`` (python-control's
   ``nyquist_response`` counts N), against the number of right-half-plane poles of the closed loop
   computed directly (``control.feedback``), on the loop the tilt sees (the pole at ``s = 0`` that
@@ -35,6 +38,7 @@ import sympy as sp
 
 from coursekit.claims import Claim, Tolerance
 from coursekit.design import pid_forms
+from coursekit.design.discretization import THESIS_SAMPLE_TIME
 from coursekit.models import formulas
 from coursekit.plants import ROBOT
 from coursekit.sources.cintra2021 import EQS86_88_PID_GAINS
@@ -103,6 +107,20 @@ def constant_term_gain(design: str) -> float:
     return float(-den[-1] / num[-1])
 
 
+def primer_growth() -> float:
+    """Chapter 3's primer: e^(p T) of the corrected plant's unstable pole at the thesis's 5 ms."""
+    from coursekit.studies.sampling import growth_per_sample
+
+    G = ROBOT.transfer_function("corrected")
+    return growth_per_sample(float(max(np.real(control.poles(G)))), THESIS_SAMPLE_TIME)
+
+
+def zoh_largest_pole() -> float:
+    """The largest pole of the corrected plant held and sampled at 5 ms (python-control)."""
+    Gd = control.sample_system(ROBOT.transfer_function("corrected"), THESIS_SAMPLE_TIME, "zoh")
+    return float(max(np.abs(control.poles(Gd))))
+
+
 def nyquist_z(design: str) -> int:
     """Z = N + P of chapter 8's Nyquist count for ``design``."""
     from coursekit.studies import balancing as bl
@@ -164,6 +182,12 @@ def claims() -> list[Claim]:
         verdict="reproduced",
         note="The nonlinear twin's acceleration over the tilt it actually holds is g_eff within 2 %; the "
              "chapter used to say g tan(theta), about twice as much for this robot."))
+    out.append(Claim(
+        id="course.ch3.primer.growth_per_sample", source=_COURSE, where="Chapter 3, sec-lin-sampling",
+        quantity="z = e^(p T) of the corrected plant's unstable pole at T = 5 ms (growth per sample)",
+        published=primer_growth(), unit="", recompute=zoh_largest_pole, tolerance=Tolerance(rel=1e-9),
+        verdict="reproduced",
+        note="The zero-order-hold plant's largest pole is e^(p T): the exponential mode read every T."))
     for design, key in (("thesis PID", "thesis_pid"), ("root-locus redesign", "redesign"),
                         ("firmware gains", "firmware")):
         out.append(Claim(

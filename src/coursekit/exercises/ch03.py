@@ -4,6 +4,9 @@ from __future__ import annotations
 
 from coursekit.exercises import Exercise
 
+#: The growth per sample that exercise ch3.ex3 asks for.
+EX3_GROWTH = 1.1
+
 #: How much higher the centre of mass of exercise ch3.ex1 sits than Table 3's.
 EX1_LENGTH_FACTOR = 2.0
 
@@ -34,6 +37,27 @@ def _fastest_falling_length() -> float:
     best = minimize_scalar(lambda length: -_pole(length), bounds=(0.2 * p.l, p.H),
                            method="bounded", options={"xatol": 1e-7})
     return float(best.x)
+
+
+def _sample_time_for_growth() -> float:
+    import math
+
+    return math.log(EX3_GROWTH) / _pole()
+
+
+def _sample_time_mistakes() -> dict[str, float]:
+    import math
+
+    import control
+
+    from coursekit.plants import ROBOT
+
+    published = float(max(control.poles(ROBOT.transfer_function("published")).real))
+    return {
+        "Eq. (64)'s pole, the published plant": math.log(EX3_GROWTH) / published,
+        "the growth taken as linear, 0.1 / p": (EX3_GROWTH - 1.0) / _pole(),
+        "log10 instead of the natural logarithm": math.log10(EX3_GROWTH) / _pole(),
+    }
 
 
 def _higher_com_mistakes() -> dict[str, float]:
@@ -100,5 +124,17 @@ EXERCISES: list[Exercise] = [
         rel_tol=1e-3,
         unit=" m",
         mistakes=_fastest_falling_mistakes,
+    ),
+    Exercise(
+        id="ch3.ex3",
+        question="With no control, the corrected plant's tilt grows as e^(p t), p its unstable pole. At what "
+                 "sample time T, in seconds, does it grow by 10 % from one sample to the next (z = e^(p T) = 1.1)?",
+        answer=_sample_time_for_growth,
+        hint="z = e^(p T) = 1.1 gives T = ln(1.1) / p, with p the corrected plant's unstable pole (its largest "
+             "real pole, about 6.5 rad/s).",
+        kind="compute",
+        rel_tol=1e-4,
+        unit=" s",
+        mistakes=_sample_time_mistakes,
     ),
 ]

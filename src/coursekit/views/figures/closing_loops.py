@@ -6,8 +6,9 @@ from __future__ import annotations
 from typing import Any
 
 from coursekit.studies.closing_loops import ROBOT_VERSIONS, Closing04, Closing05
+from coursekit.studies.sampling import held_samples
 
-__all__ = ["chapter04_figure", "chapter05_figure"]
+__all__ = ["chapter04_figure", "chapter05_figure", "hold_primer_figure"]
 
 #: One colour per plant version, in :data:`ROBOT_VERSIONS` order.
 COLORS = ("C3", "C0")
@@ -69,4 +70,23 @@ def chapter05_figure(closing: Closing05) -> Any:
     right.set_ylabel("tilt (deg)")
     right.set_title("set-point programme, 1 deg (dotted: 40 deg stop)")
     right.legend(fontsize=8)
+    return fig
+
+
+def hold_primer_figure(pole: float, sample_time: float, t_end: float) -> Any:
+    """The sampled-loop primer of chapter 3: the uncontrolled tilt's mode ``e^{p t}`` (a line), what a
+    computer reads of it every ``sample_time`` (dots, ``z^k``) and holds until the next reading (steps)."""
+    import matplotlib.pyplot as plt
+    import numpy as np
+
+    t_k, y_k = held_samples(pole, sample_time, t_end)
+    t = np.linspace(0.0, t_end, 400)
+    fig, ax = plt.subplots(figsize=(7, 3.2), layout="constrained")
+    ax.plot(t, np.exp(pole * t), color="0.4", label="$e^{pt}$, the continuous mode")
+    ax.step(t_k, y_k, where="post", color="C0", label="held between samples (zero-order hold)")
+    ax.plot(t_k, y_k, "o", color="C0", ms=4, label=f"read every T = {sample_time * 1000:g} ms: $z^k$")
+    ax.set_xlabel("time (s)", fontsize=11)
+    ax.set_ylabel("tilt / initial tilt", fontsize=11)
+    ax.set_title(f"p = {pole:.2f} rad/s: z = e^(pT) = {float(np.exp(pole * sample_time)):.3f} per sample", fontsize=11)
+    ax.legend(fontsize=9)
     return fig
