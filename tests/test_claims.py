@@ -995,3 +995,15 @@ class TestResultStore:
             fresh = results[cid].claim.evaluate()
             assert fresh.computed_verdict == results[cid].computed_verdict, cid
             assert strict_json(fresh.as_dict()) == strict_json(results[cid].as_dict()), cid
+
+
+def test_every_audit_table_says_what_its_columns_hold():
+    """Issue 21, item 4: the table names what published, recomputed and verdict mean, and how a list
+    and a bound are shown, above its rows."""
+    from coursekit.views.audit import COLUMN_LEGEND, audit_table
+
+    html_text = audit_table(prefix="twip.plaus")._repr_html_()
+    legend = html_text.index('class="audit-legend"')
+    assert legend < html_text.index("<table")
+    for word in ("published:", "recomputed:", "verdict:", "a list holds the values the quantity names", "bound"):
+        assert word in COLUMN_LEGEND

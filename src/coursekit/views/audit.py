@@ -20,6 +20,15 @@ __all__ = ["AuditTable", "audit_table", "errata", "source_summaries"]
 
 _COLUMNS = ("id", "where", "quantity", "published", "recomputed", "unit", "verdict", "cause")
 
+#: What each column holds, shown above every audit table's rows.
+COLUMN_LEGEND = (
+    "Each row is one statement of a source (or of the course). published: the value as the source "
+    "prints it; recomputed: the course's own computation of it; a list holds the values the "
+    "quantity names, in the order it names them, and a bound or a check shows the limit it was "
+    "held to. verdict: reproduced (the two agree within the tolerance), differs (the cause and the "
+    "note say why) or not-checkable (the source gives nothing to recompute it from)."
+)
+
 #: What a row's computed verdict can be: a contract verdict, or "error" when the
 #: recomputation raised.
 _COMPUTED_VERDICTS = (*VERDICTS, "error")
@@ -105,7 +114,8 @@ class AuditTable:
             )
             body.append(f'<tr class="{cls}">{tds}</tr>')
         table = (
-            '<div class="audit-table"><table class="table">'
+            f'<div class="audit-table"><p class="audit-legend">{html.escape(COLUMN_LEGEND)}</p>'
+            '<table class="table">'
             f"<thead><tr>{head}</tr></thead><tbody>{''.join(body)}</tbody></table>"
             f"<p><em>{html.escape(self.summary())}</em></p></div>"
         )
