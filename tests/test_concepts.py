@@ -136,43 +136,28 @@ def test_signs_skip_pointers_and_solutions(tmp_path: Path) -> None:
 
 
 # ---------------------------------------------------------------- the glossary
-def glossary_terms(path: Path = GLOSSARY) -> dict[str, str]:
-    """Glossary term -> its definition's first line, from the ``{glossary}`` directive."""
-    text = path.read_text(encoding="utf-8")
-    block = re.search(r"```\{glossary\}\n(.*?)\n```", text, re.S)
+def glossary_entries(path: Path = GLOSSARY) -> dict[str, str]:
+    """Glossary term -> its whole definition, from the ``{glossary}`` directive."""
+    block = re.search(r"```\{glossary\}\n(.*?)\n```", path.read_text(encoding="utf-8"), re.S)
     if block is None:
         raise ValueError(f"{path.name}: no {{glossary}} block")
-    terms: dict[str, str] = {}
+    entries: dict[str, list[str]] = {}
     current = None
     for line in block.group(1).splitlines():
-        if line and not line.startswith(" ") and not line.startswith(":"):
+        if line and not line.startswith((" ", ":")):
             current = line.strip()
-            terms[current] = ""
-        elif current and line.strip() and not terms[current]:
-            terms[current] = line.strip()
-    return terms
+            entries[current] = []
+        elif current and line.strip():
+            entries[current].append(line.strip())
+    return {k: " ".join(v) for k, v in entries.items()}
 
 
 def test_every_glossary_concept_is_defined_in_the_glossary() -> None:
     data = load_map()
-    terms = glossary_terms()
+    terms = glossary_entries()
     wanted = {c["term"] for c in data["concepts"].values() if c.get("glossary")}
     assert sorted(wanted - set(terms)) == []
     assert all(terms[t] for t in wanted), "every term has a definition"
-
-
-def glossary_entries(path: Path = GLOSSARY) -> dict[str, str]:
-    """Glossary term -> its whole definition."""
-    text = re.search(r"```\{glossary\}\n(.*?)\n```", path.read_text(encoding="utf-8"), re.S).group(1)
-    entries: dict[str, list[str]] = {}
-    current = None
-    for line in text.splitlines():
-        if line and not line.startswith((" ", ":")):
-            current = line.strip()
-            entries[current] = []
-        elif current:
-            entries[current].append(line.strip())
-    return {k: " ".join(v) for k, v in entries.items()}
 
 
 def test_each_glossary_entry_names_the_chapter_that_teaches_it() -> None:

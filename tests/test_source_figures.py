@@ -21,7 +21,7 @@ from coursekit.claimsets.rootlocus_results import zero_compensador_as_printed
 from coursekit.sources import cintra2021 as src
 from coursekit.studies import source_figures as sf
 from coursekit.views import firmware_build as fb
-from coursekit.views.figure_checks import figure_checks_table, figure_verdicts
+from coursekit.views.figure_checks import figure_checks, figure_verdicts
 
 SEED = fb.find_seed()
 needs_seed = pytest.mark.skipif(SEED is None, reason=f"the thesis's text {fb.SEED_NAME} is not beside the "
@@ -83,9 +83,7 @@ def test_the_verdicts_the_index_shows() -> None:
     assert v["cintra2021 Fig. 33"]["twip.figure.fig33.hidden_pole"] == "differs"
     assert v["cintra2021 Fig. 30"] == {"twip.s532.pd_step": "differs"}
     assert v["cintra2021 Fig. 19"] == {}
-    table = figure_checks_table()
-    assert len(table.rows) == len(figs.FIGURES)
-    assert "impulse(gsmf, 'r')" in table.to_text()
+    assert "impulse(gsmf, 'r')" in figure_checks().text
 
 
 @needs_seed
@@ -237,8 +235,6 @@ def test_a_point_on_no_locus_has_no_gain() -> None:
 
 
 def test_the_errata_list_names_every_figure_once() -> None:
-    from coursekit.views.figure_checks import figure_checks
-
     text = figure_checks().text
     items = [line for line in text.splitlines() if line.startswith("- **")]
     assert len(items) == sum(1 for f in figs.FIGURES if f.claim_ids)

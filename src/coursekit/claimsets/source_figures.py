@@ -144,8 +144,8 @@ def _fig28_circle() -> bool:
 
 
 def _fig28_as_listed() -> bool:
-    printed_zero = zero_compensador_as_printed(sf.listing().gs, sf.listing().design_pole)
-    L = sf.listing(printed_zero)
+    drawn = sf.listing()
+    L = sf.listing(zero_compensador_as_printed(drawn.gs, drawn.design_pole))
     return sf.on_plotted_locus(sf.feedback_unity(L.gspd), L.design_pole)
 
 

@@ -37,7 +37,7 @@ import sympy as sp
 from coursekit.models import inertia
 from coursekit.models import propeller as pm
 
-__all__ = ["FORMULAS", "derived", "displayed", "latex", "symbols"]
+__all__ = ["FORMULAS", "agrees", "derived", "displayed", "latex"]
 
 m_p, L, H = sp.symbols("m_p L H", positive=True)
 J_p = sp.Symbol("J_p", positive=True)
@@ -46,16 +46,6 @@ zeta = sp.Symbol("zeta", positive=True)
 b, a = sp.symbols("b a", real=True)
 K_p, K_i, K_d = sp.symbols("K_p K_i K_d", real=True)
 s, z = sp.symbols("s z")
-
-
-def symbols() -> dict[str, sp.Symbol]:
-    """The symbols the formulas use, by name."""
-    return {"m_p": m_p, "L": L, "H": H, "J_p": J_p, "OS": OS, "zeta": zeta, "b": b, "a": a,
-            "K_p": K_p, "K_i": K_i, "K_d": K_d, "s": s, "z": z}
-
-
-def _ln(x: sp.Expr) -> sp.Expr:
-    return sp.log(x, evaluate=False)
 
 
 # -------------------------------------------------------------------- as the reader reads them

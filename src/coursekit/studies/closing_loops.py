@@ -63,6 +63,7 @@ from coursekit.studies.discrete_pid import (
     twip_thesis_loop,
 )
 from coursekit.studies.firmware import FIRMWARE
+from coursekit.studies.sampling import growth_per_sample
 
 __all__ = [
     "FIGURES",
@@ -330,7 +331,7 @@ def chapter03(t_final: float = 0.3) -> Closing03:
     growth = {}
     for v in ROBOT_VERSIONS:
         poles = np.asarray(np.roots(ROBOT.transfer_function(v).den[0][0]), dtype=complex)
-        growth[v] = float(math.exp(max(poles.real) * ROBOT_SAMPLE_TIME))
+        growth[v] = growth_per_sample(float(max(poles.real)), ROBOT_SAMPLE_TIME)
     return Closing03(loops, released, free, growth, FIGURES["fig43"])
 
 

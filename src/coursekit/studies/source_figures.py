@@ -32,6 +32,7 @@ from functools import lru_cache
 import control
 import numpy as np
 
+from coursekit import validators
 from coursekit.design import rootlocus as rl
 from coursekit.design import specs
 from coursekit.plants import ROBOT
@@ -84,16 +85,7 @@ def listing(zcd: float | None = None) -> Listing:
     with ``atand``); pass another (for example the printed function's result) to see what
     the script would draw with it. It must be a finite real number.
     """
-    return _listing(None if zcd is None else _finite("zcd", zcd))
-
-
-def _finite(name: str, value: object) -> float:
-    if isinstance(value, bool) or not isinstance(value, (int, float, np.floating, np.integer)):
-        raise ValueError(f"{name} must be a real number, got {value!r}")
-    v = float(value)
-    if not math.isfinite(v):
-        raise ValueError(f"{name} must be finite, got {v}")
-    return v
+    return _listing(None if zcd is None else validators.real("zcd", zcd))
 
 
 @lru_cache(maxsize=8)
@@ -146,7 +138,7 @@ class Curve:
 
     def time_beyond(self, level: float) -> float:
         """First time the curve passes ``level`` (moving away from 0), ``inf`` if never."""
-        lvl = _finite("level", level)
+        lvl = validators.real("level", level)
         hit = np.nonzero(self.y <= lvl)[0] if lvl < 0 else np.nonzero(self.y >= lvl)[0]
         return float(self.t[hit[0]]) if hit.size else math.inf
 
@@ -156,7 +148,7 @@ def curve(sys: control.TransferFunction, kind: str = "step", t_end: float = PLOT
     """``step(sys)`` or ``impulse(sys)`` over ``[0, t_end]``, as the listings plot them."""
     if kind not in ("step", "impulse"):
         raise ValueError(f"kind must be 'step' or 'impulse', got {kind!r}")
-    t_end = _finite("t_end", t_end)
+    t_end = validators.real("t_end", t_end)
     if t_end <= 0:
         raise ValueError(f"t_end must be > 0 s, got {t_end}")
     if not isinstance(samples, int) or samples < 20:
@@ -261,8 +253,7 @@ def pole_line_overshoot(design_pole: complex) -> float:
     p = complex(design_pole)
     if not (p.real < 0 and p.imag > 0):
         raise ValueError(f"design_pole must be in the upper left half-plane, got {p}")
-    zeta = -p.real / abs(p)
-    return 100.0 * math.exp(-math.pi * zeta / math.sqrt(1.0 - zeta * zeta))
+    return specs.overshoot_from_damping(-p.real / abs(p))
 
 
 def red_line_height(design_pole: complex, overshoot_pct: float) -> float:

@@ -1,6 +1,6 @@
 """The sources' figures against their own code: one row per figure (issue 20, item 4).
 
-:func:`figure_checks_table` lays out :data:`coursekit.claimsets.source_figures.FIGURES` with
+:func:`figure_checks` lists :data:`coursekit.claimsets.source_figures.FIGURES` with
 the computed verdict of every claim that checks each figure, read from the course's registry
 (the same results as the chapters' audit tables). The errata page shows it.
 """
@@ -10,9 +10,9 @@ from __future__ import annotations
 from coursekit.claims import Registry
 from coursekit.claimsets.registry import default_registry
 from coursekit.claimsets.source_figures import FIGURES
-from coursekit.views.tables import Markdown, Table
+from coursekit.views.tables import Markdown
 
-__all__ = ["figure_checks", "figure_checks_table", "figure_verdicts"]
+__all__ = ["figure_checks", "figure_verdicts"]
 
 #: Longest quotation shown in the table's "the text says" column (the whole is in the source module).
 QUOTE_CHARS = 140
@@ -36,21 +36,10 @@ def figure_verdicts(*, registry: Registry | None = None) -> dict[str, dict[str, 
     return out
 
 
-def figure_checks_table(*, registry: Registry | None = None) -> Table:
-    """Every figure of both sources: what draws it, what the text says, and each check's verdict."""
-    verdicts = figure_verdicts(registry=registry)
-    rows = []
-    for f in FIGURES:
-        checks = verdicts[f"{f.source} {f.where}"]
-        shown = "; ".join(f"{i}: {v}" for i, v in checks.items()) or "nothing to check (no command)"
-        rows.append([f.source, f.where, f.listing + (f": {f.command}" if f.command else ""),
-                     _short(f.text) or "—", shown])
-    return Table(["source", "figure", "drawn by", "the text says", "checks and verdicts"], rows)
-
-
 def figure_checks(*, registry: Registry | None = None) -> Markdown:
-    """The same as :func:`figure_checks_table`, as a list that reads on a narrow page: one item per
-    figure with a command or a statement to check, then one line for the figures with nothing to check."""
+    """Every figure of both sources, as a list that reads on a narrow page: one item per figure with
+    a command or a statement to check (what draws it, what the text says, each check's verdict),
+    then one line for the figures with nothing to check."""
     verdicts = figure_verdicts(registry=registry)
     items, nothing = [], {}
     for f in FIGURES:
