@@ -1,4 +1,4 @@
-"""Chapter 8's figures and tables: the designs that balance the robot."""
+"""Chapter 9's figures and tables: the designs that balance the robot."""
 
 from __future__ import annotations
 
