@@ -21,11 +21,13 @@ parts:
       - file: notebooks/05_root_locus_design
       - file: notebooks/06_discrete_pid
       - file: notebooks/07_firmware_twin
-      - file: notebooks/09_balancing
+      - file: notebooks/08_state_space
+      - file: notebooks/09_estimation
+      - file: notebooks/10_balancing
   - caption: The propeller pendulum
     chapters:
-      - file: notebooks/10_propeller_model
-      - file: notebooks/11_propeller_tuning
+      - file: notebooks/11_propeller_model
+      - file: notebooks/12_propeller_tuning
   - caption: Reference
     chapters:
       - file: book/glossary

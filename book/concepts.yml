@@ -221,18 +221,24 @@ chapters:
   notebooks/07_firmware_twin:
     teaches: [complementary-filter, specific-force, quantization]
     uses: [difference-equation, linearization, pid, sample-time, step-metrics, z-plane]
-  notebooks/09_balancing:
+  notebooks/08_state_space:
+    teaches: []
+    uses: []
+  notebooks/09_estimation:
+    teaches: []
+    uses: []
+  notebooks/10_balancing:
     teaches: [lqr, brysons-rule, estimator, system-type, nyquist-frequency, bode, gain-margin,
               crossover, nyquist-plot, sensitivity]
     uses: [angle-condition, closed-loop, complementary-filter, controllability, hidden-pole,
            linearization, magnitude-condition, pid, poles-stability, root-locus, sample-time,
            second-order-system, state-space, steady-state-error, step-metrics,
            transfer-function, z-plane, zero-order-hold]
-  notebooks/10_propeller_model:
+  notebooks/11_propeller_model:
     teaches: [state-space]
     uses: [closed-loop, laplace, linearization, pid, pole-placement, poles-stability,
            sample-time, second-order-system, step-metrics, transfer-function]
-  notebooks/11_propeller_tuning:
+  notebooks/12_propeller_tuning:
     teaches: [ziegler-nichols, pole-placement, lead-lag, controllability]
     uses: [bode, closed-loop, crossover, gain-margin, pid, poles-stability, root-locus,
            sample-time, second-order-system, steady-state-error, step-metrics, z-plane]
@@ -244,5 +250,5 @@ known_order_violations:
   notebooks/02_twip_newton_euler: [linearization, transfer-function]
   notebooks/04_twip_open_closed_loop: [hidden-pole]
   notebooks/06_discrete_pid: [pole-placement]
-  notebooks/09_balancing: [controllability, state-space]
-  notebooks/10_propeller_model: [pole-placement]
+  notebooks/10_balancing: [controllability, state-space]
+  notebooks/11_propeller_model: [pole-placement]

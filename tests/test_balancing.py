@@ -1,4 +1,4 @@
-"""Chapter 9: the root-locus redesign, the balance laws and the designs on the twin (issue 11)."""
+"""Chapter 10: the root-locus redesign, the balance laws and the designs on the twin (issue 11)."""
 
 from __future__ import annotations
 
@@ -229,7 +229,7 @@ def _lqr_noise_run(perturb: bool) -> np.ndarray:
 def test_a_state_feedback_run_is_the_same_on_every_machine() -> None:
     """A one-ulp difference in the design's matrices (LAPACK's last bits differ between processors)
     gives the same run, bit for bit: the law keeps 10 significant digits and sums in a fixed order.
-    Without that, chapter 9's command noise for LQR read 0.72 on one machine and 0.40 on another."""
+    Without that, chapter 10's command noise for LQR read 0.72 on one machine and 0.40 on another."""
     a, b = _lqr_noise_run(False), _lqr_noise_run(True)
     assert a.size > 100 and np.array_equal(a, b)
 
@@ -243,7 +243,7 @@ def test_state_feedback_law_keeps_ten_significant_digits_and_sums_in_order() -> 
     assert math.isinf(laws._kept([math.inf])[0])
 
 
-# ---------------------------------------------------------------- the Nyquist count (chapter 9, 9.2)
+# ---------------------------------------------------------------- the Nyquist count (chapter 10, 10.2)
 def test_the_nyquist_count_matches_the_closed_loop_poles_for_every_pid_design() -> None:
     """Z = N + P from python-control's encirclement count equals the closed loop's right-half-plane
     poles, counted directly; the balancing designs go round -1 once counter-clockwise."""

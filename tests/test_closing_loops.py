@@ -175,7 +175,7 @@ class TestChapter05:
         assert d.continuous.stable and d.continuous.y[0] == pytest.approx(2.9, abs=0.1)
 
 
-# --------------------------------------------------------------------------- chapters 10 and 11
+# --------------------------------------------------------------------------- chapters 11 and 12
 def _step_samples(G: control.TransferFunction, gains: tuple[float, float, float], n: int) -> np.ndarray:
     a, b, c = _abc(gains, T_PROP)
     C = control.tf([a, b, c], [1.0, -1.0, 0.0], T_PROP)

@@ -3,9 +3,9 @@
 Each test fails on the text or value the course used to print:
 
 * chapter 5's DC-gain exercise printed ``... / (K b z_PD z_PI - a)``;
-* chapter 9's margins table said "none" for how far the gain of the PID designs may drop;
+* chapter 10's margins table said "none" for how far the gain of the PID designs may drop;
 * chapter 7 explained a held lean by ``g tan(theta)`` (twice too much for this robot);
-* chapter 9 called the peak of |S| "the distance to -1" and pi/T "the Nyquist rate", and said the
+* chapter 10 called the peak of |S| "the distance to -1" and pi/T "the Nyquist rate", and said the
   recommended firmware keeps the listing's engage angle;
 * the introduction presented the identified natural frequency as the propeller arm's own.
 
@@ -67,7 +67,7 @@ def test_dc_gain_formula_is_derived_and_the_old_one_is_wrong():
 
 
 def test_chapter_8_states_its_margins_and_terms_rightly():
-    text = _markdown("09_balancing.ipynb")
+    text = _markdown("10_balancing.ipynb")
     assert '"none" means no limit that way' not in text
     assert "is the distance to $-1$" not in text and "reciprocal of the smallest distance" in text
     assert "Nyquist rate" not in text and "Nyquist frequency" in text
@@ -103,9 +103,9 @@ def test_chapter_8_names_the_hidden_pole_it_leaves_out():
 
     from coursekit.studies import balancing as bl
 
-    text = _markdown("09_balancing.ipynb")
+    text = _markdown("10_balancing.ipynb")
     assert "{glue:text}`hidden_pole:.4f`" in text and "not as a whole" in text
-    assert "besides the hidden pole" in _code("09_balancing.ipynb")
+    assert "besides the hidden pole" in _code("10_balancing.ipynb")
     d, chk = bl.rootlocus_design()
     G = bl.plant()
     whole = control.feedback(d.pid.discrete(0.005) * control.sample_system(G, 0.005, "zoh"), 1)

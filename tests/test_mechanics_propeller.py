@@ -1,5 +1,5 @@
 """The propeller pendulum's drawings (coursekit.views.figures.mechanics_propeller) show what
-chapter 10 says they show: the notation page's symbols, and the forces pointing the right way."""
+chapter 11 says they show: the notation page's symbols, and the forces pointing the right way."""
 
 from __future__ import annotations
 

@@ -1,4 +1,4 @@
-"""coursekit.studies (chapter 6, and the endings of chapters 4 and 9): every number recomputed another way,
+"""coursekit.studies (chapter 6, and the endings of chapters 4 and 10): every number recomputed another way,
 and chapter 6's figures: the data they draw, against direct computations.
 
 The independent routes: python-control's ``sample_system(..., 'zoh')`` and

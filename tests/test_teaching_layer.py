@@ -141,7 +141,7 @@ def _course_counts():
 
 COUNTS = _course_counts()
 #: The chapters that derive a model: their derivation steps are visible SymPy cells.
-MODEL_CHAPTERS = ("02_twip_newton_euler.ipynb", "03_twip_linearization.ipynb", "10_propeller_model.ipynb")
+MODEL_CHAPTERS = ("02_twip_newton_euler.ipynb", "03_twip_linearization.ipynb", "11_propeller_model.ipynb")
 #: What a derivation cell's package check looks like (the notebook shows, the package checks).
 PACKAGE_CHECK = re.compile(r"^\s*assert |check_step\(|equivalent\(", re.M)
 

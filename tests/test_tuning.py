@@ -1,4 +1,4 @@
-"""teles2019's tuning methods (coursekit.design.*) and chapter 9's study, against python-control
+"""teles2019's tuning methods (coursekit.design.*) and chapter 10's study, against python-control
 and closed-form results; the figures' drawn data against direct computations."""
 
 from __future__ import annotations

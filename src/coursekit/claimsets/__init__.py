@@ -13,6 +13,12 @@ from coursekit.claimsets import (
     balancing,
     closing_loops,
     course,
+    course_estimation,
+    course_firmware,
+    course_frequency,
+    course_identification,
+    course_requirements,
+    course_statespace,
     discrete_loop,
     discrete_pid,
     firmware_build,
@@ -33,7 +39,8 @@ from coursekit.claimsets import (
 #: The chapters' claim modules, in book order.
 MODULES = (parameters, plausibility_robot, twip_model, pid_theory, rootlocus_design, rootlocus_results, discrete_pid,
            discrete_loop, closing_loops, twin, balancing, firmware_build, plausibility_propeller, propeller_model, propeller_tuning, propeller_results,
-           source_figures, course)
+           source_figures, course, course_identification, course_requirements, course_firmware,
+           course_statespace, course_estimation, course_frequency)
 
 
 def all_claims() -> list[Claim]:

@@ -1,4 +1,4 @@
-"""Claims of chapter 9, balancing the robot: cintra2021 Sections 5.1, 5.3, 8.1 and Apêndice I, checked on the
+"""Claims of chapter 10, balancing the robot: cintra2021 Sections 5.1, 5.3, 8.1 and Apêndice I, checked on the
 course's designs (:mod:`coursekit.studies.balancing`) and on the twin.
 """
 

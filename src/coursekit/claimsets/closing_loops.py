@@ -197,7 +197,7 @@ def _chapter05_claims() -> list[Claim]:
     return out
 
 
-# ---------------------------------------------------------------- chapter 10: Figure 14 on both plants
+# ---------------------------------------------------------------- chapter 11: Figure 14 on both plants
 def _pp(v: str) -> Any:
     return chapter09().loops[v]
 
@@ -255,7 +255,7 @@ def _chapter09_claims() -> list[Claim]:
     return out
 
 
-# ---------------------------------------------------------------- chapter 11: Figure 13 on both plants
+# ---------------------------------------------------------------- chapter 12: Figure 13 on both plants
 def _pi(v: str) -> Any:
     return chapter10().loops[("zn-pi", v)]
 
@@ -313,7 +313,7 @@ def _chapter10_claims() -> list[Claim]:
 
 
 def claims() -> list[Claim]:
-    """The closing sections' claims, in book order (chapters 3, 4, 5, 10, 11)."""
+    """The closing sections' claims, in book order (chapters 3, 4, 5, 11, 12)."""
     return (_chapter03_claims() + _chapter04_claims() + _chapter05_claims() + _chapter09_claims()
             + _chapter10_claims())
 

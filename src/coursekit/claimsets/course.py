@@ -10,7 +10,7 @@ that produced the number the book shows:
   compared with python-control's DC gain of the closed loop (``control.feedback``, then
   ``control.minreal`` for the cancellation at ``s = 0``). It replaces a printed
   ``... / (K b z_PD z_PI - a)``, which gave -0.00885 where the loop has +0.0087.
-* ``course.ch9.margins.*_lower_gain``: chapter 9's margins table says how far the loop gain may
+* ``course.ch10.margins.*_lower_gain``: chapter 10's margins table says how far the loop gain may
   drop (python-control's ``stability_margins``); recomputed from the closed loop's constant term
   ``D(0) + k N(0)``, which changes sign at ``k = -D(0)/N(0)``. The table used to say "none".
 * ``course.ch7.held_lean.acceleration_per_tilt``: chapter 7 explains a held lean by
@@ -20,7 +20,7 @@ that produced the number the book shows:
 * ``course.ch3.primer.growth_per_sample``: chapter 3's sampled-loop primer says a mode ``e^{p t}``
   read every ``T`` is ``z^k`` with ``z = e^{p T}``; recomputed as the largest pole of the corrected
   plant held and sampled at 5 ms (``control.sample_system``, zero-order hold).
-* ``course.ch9.nyquist.<design>``: chapter 9's Nyquist count ``Z = N + P`` (python-control's
+* ``course.ch10.nyquist.<design>``: chapter 10's Nyquist count ``Z = N + P`` (python-control's
   ``nyquist_response`` counts N), against the number of right-half-plane poles of the closed loop
   computed directly (``control.feedback``), on the loop the tilt sees (the pole at ``s = 0`` that
   the integrator and the plant's zero share is cancelled, and named in the chapter).
@@ -122,7 +122,7 @@ def zoh_largest_pole() -> float:
 
 
 def nyquist_z(design: str) -> int:
-    """Z = N + P of chapter 9's Nyquist count for ``design``."""
+    """Z = N + P of chapter 10's Nyquist count for ``design``."""
     from coursekit.studies import balancing as bl
 
     return bl.nyquist_count(design).closed_loop_unstable
@@ -167,7 +167,7 @@ def claims() -> list[Claim]:
     ]
     for design, key in (("root-locus redesign", "redesign"), ("firmware gains", "firmware")):
         out.append(Claim(
-            id=f"course.ch9.margins.{key}_lower_gain", source=_COURSE, where="Chapter 9, Section 9.6",
+            id=f"course.ch10.margins.{key}_lower_gain", source=_COURSE, where="Chapter 10, Section 10.6",
             quantity=f"factor the continuous loop gain of the {design} may drop to (margins table)",
             published=table_lower_gain(design), unit="",
             recompute=lambda d=design: constant_term_gain(d), tolerance=Tolerance(rel=1e-6),
@@ -191,7 +191,7 @@ def claims() -> list[Claim]:
     for design, key in (("thesis PID", "thesis_pid"), ("root-locus redesign", "redesign"),
                         ("firmware gains", "firmware")):
         out.append(Claim(
-            id=f"course.ch9.nyquist.{key}", source=_COURSE, where="Chapter 9, Section 9.2",
+            id=f"course.ch10.nyquist.{key}", source=_COURSE, where="Chapter 10, Section 10.2",
             quantity=f"closed-loop poles in the right half-plane of the {design} on the course's plant, "
                      "Z = N + P from the Nyquist plot",
             published=nyquist_z(design), unit="",
@@ -200,7 +200,10 @@ def claims() -> list[Claim]:
             note="The count of encirclements and the open loop's unstable poles give the closed loop's "
                  "unstable poles that the closed loop's own poles show; the hidden pole at s = 0 is left "
                  "out of both."))
-    for name, (where, derivation) in FORMULA_PAGES.items():
+    pages = dict(FORMULA_PAGES)
+    for topic in formulas.TOPICS:
+        pages.update(topic.PAGES)
+    for name, (where, derivation) in pages.items():
         out.append(Claim(
             id=f"course.formula.{name}", source=_COURSE, where=where,
             quantity=f"the displayed formula {name.replace('_', ' ')}, against its derivation",

@@ -1,6 +1,6 @@
-"""Plausibility of the propeller pendulum's identified model: teles2019 Section 3.1 (chapter 10).
+"""Plausibility of the propeller pendulum's identified model: teles2019 Section 3.1 (chapter 11).
 
-Before chapter 10 builds on the identified model, it checks the model against physics a
+Before chapter 11 builds on the identified model, it checks the model against physics a
 student already knows. Four checks, each a claim:
 
 * **signs** (:func:`all_positive`): an inertia, a friction coefficient, a torque constant and

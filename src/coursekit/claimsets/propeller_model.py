@@ -1,4 +1,4 @@
-"""Claims of the propeller pendulum's model: teles2019 Sections 3.1-3.2 (chapter 10).
+"""Claims of the propeller pendulum's model: teles2019 Sections 3.1-3.2 (chapter 11).
 
 The Section 3.1 parameter values (m, L, g, omega_n, zeta, J, c, K and the
 coefficients of G(s)) are claimed in :mod:`coursekit.claimsets.parameters`

@@ -1,4 +1,4 @@
-"""Claims of the propeller pendulum's results: teles2019 Sections 4.1-4.5 (chapter 11).
+"""Claims of the propeller pendulum's results: teles2019 Sections 4.1-4.5 (chapter 12).
 
 Each result the report gives (overshoot, settling time, steady-state error) is
 recomputed on the report's plant *as printed*, G(s) = 1.3088/(s^2 + 0.632 s +

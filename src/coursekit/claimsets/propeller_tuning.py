@@ -1,4 +1,4 @@
-"""Claims of the propeller pendulum's controllers: teles2019 Sections 3.3-3.10 (chapter 11).
+"""Claims of the propeller pendulum's controllers: teles2019 Sections 3.3-3.10 (chapter 12).
 
 The model's equations (Sections 3.1-3.2) are claimed in
 :mod:`coursekit.claimsets.propeller_model` (this module uses its helpers), the

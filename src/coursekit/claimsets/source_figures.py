@@ -230,7 +230,7 @@ def claims() -> list[Claim]:
            "the system is stable)", True,
            lambda: sf.locus_summary(sf.listing().gspdmf).never_unstable,
            "Right for what is drawn: the plotted gains run from K_PD upwards. Below 1/0.8401 = 1.19 the "
-           "PD loop is unstable, a limit that a locus drawn from K_PD cannot show (chapter 9's lower "
+           "PD loop is unstable, a limit that a locus drawn from K_PD cannot show (chapter 10's lower "
            "gain margin)."),
         _c("twip.figure.fig31.cancellation", "Fig. 31",
            "the PI's pole at the origin meets the plant's zero there, and its zero is at s = -0.1 "
@@ -254,6 +254,6 @@ def claims() -> list[Claim]:
            lambda: sf.pole_zero_pairs_at_origin(sf.listing().gpidgs) == 0,
            "No: gpid*gs keeps the PID's pole at s = 0 with the plant's zero there, so the plotted loop "
            "is of third order with a pole at s = 0 that a zero hides. Eq. (89) is what is left after the "
-           "cancellation; the hidden pole is the wheels' drift (chapters 6 and 9).",
+           "cancellation; the hidden pole is the wheels' drift (chapters 6 and 10).",
            verdict="differs", cause="method"),
     ]

@@ -135,7 +135,7 @@ def design_poles(overshoot_pct: float, settling_time: float) -> tuple[complex, c
     envelope estimate), ``omega_d = sigma sqrt(1 - zeta^2) / zeta``.
     """
     # This duplicates coursekit.design.specs.design_pole on purpose: calling it instead
-    # changes the last bit of the result (-1.999999... against -2.0) and so chapter 11's
+    # changes the last bit of the result (-1.999999... against -2.0) and so chapter 12's
     # stored outputs; the arithmetic below is the one those outputs were computed with.
     os_ = validators.positive("overshoot_pct", overshoot_pct)
     if os_ >= 100.0:

@@ -14,7 +14,7 @@ length each get a sentence saying what is wrong. Only an unknown exercise id rai
 :class:`ValueError` (naming ``exercise_id`` and listing the known ones).
 
 Every expected answer is **computed** by the package when first asked for (cached),
-never typed: each chapter's module (``ch01`` ... ``ch11``) lists its
+never typed: each chapter's module (``ch01`` ... ``ch12``) lists its
 :class:`Exercise` entries, each with an ``answer`` function calling the same code
 the chapter uses. ``tests/test_exercises.py`` checks every exercise with its right
 answer and with wrong ones.
@@ -33,7 +33,8 @@ from typing import Any
 __all__ = ["Exercise", "Check", "check_answer", "exercises", "exercise", "expected"]
 
 #: The chapters' exercise modules, in book order.
-CHAPTERS = ("ch01", "ch02", "ch03", "ch04", "ch05", "ch06", "ch07", "ch09", "ch10", "ch11")
+CHAPTERS = ("ch01", "ch02", "ch03", "ch04", "ch05", "ch06", "ch07", "ch08", "ch09", "ch10", "ch11",
+            "ch12")
 
 #: What a coding exercise asks the student to do (for the course's counts).
 KINDS = ("compute", "change-parameter", "derive", "design", "find-limit")

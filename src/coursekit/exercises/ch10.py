@@ -1,107 +1,132 @@
-"""Chapter 10's checked coding exercises (see :mod:`coursekit.exercises`).
-
-Each answer is computed from the chapter's model, :mod:`coursekit.models.propeller`, with the
-report's parameters (:class:`coursekit.params.PropellerPendulumParams`).
-"""
+"""Chapter 10's checked coding exercises (see :mod:`coursekit.exercises`)."""
 
 from __future__ import annotations
 
-import math
-
-import sympy as sp
-
-from coursekit.design.specs import overshoot_from_damping
 from coursekit.exercises import Exercise
-from coursekit.models import propeller as pm
-from coursekit.params import PropellerPendulumParams
-from coursekit.studies.propeller_tuning import REPORT_REFERENCE_DEG
 
-#: How many times the friction is multiplied in the change-the-damping exercise.
-FRICTION_FACTOR = 2.0
-
-
-def doubled_friction_overshoot() -> float:
-    """Open-loop step overshoot (%) of the identified plant with ``c`` doubled (J, m g L, K kept)."""
-    p = PropellerPendulumParams()
-    denominator = sp.Poly(sp.denom(pm.transfer_function()), pm.s).all_coeffs()   # [J, c, m g L]
-    values = {**pm.numeric_values(p), pm.c: FRICTION_FACTOR * p.c}
-    J, c, k = (float(a.subs(values)) for a in denominator)
-    return overshoot_from_damping(c / (2.0 * math.sqrt(J * k)))
+#: Exercise ch10.ex2: the acceptable wheel angle of Bryson's rule is divided by this factor.
+EX2_WHEEL_ANGLE_FACTOR = 4.0
+#: Exercise ch10.ex1: the slower derivative filter's time constant, s.
+EX1_FILTER_TAU = 0.02
 
 
-def _denominator(tip_mass: bool) -> tuple[float, float, float]:
-    """``(J, c, m g L)`` of Eq. (7)'s denominator, with ``J = m L^2`` when ``tip_mass``."""
-    _, den = sp.fraction(sp.cancel(pm.transfer_function()))
-    a = sp.Poly(den, pm.s).all_coeffs()
-    if tip_mass:
-        a = [coef.subs(pm.J, pm.m * pm.L**2) for coef in a]
-    values = pm.numeric_values()
-    return tuple(float(coef.subs(values)) for coef in a)  # type: ignore[return-value]
+def _slowest_lqr_pole(wheel_angle_divisor: float = EX2_WHEEL_ANGLE_FACTOR, weight_divisor: float = 1.0) -> float:
+    """The largest |z| of the discrete LQR at 5 ms with Bryson's maxima, the wheel angle's divided by
+    ``wheel_angle_divisor`` (and, for a likely mistake, its Q weight divided by ``weight_divisor``)."""
+    import numpy as np
+
+    from coursekit.design import lqr
+    from coursekit.models import twip_statespace
+    from coursekit.sources import cintra2021 as src
+    from coursekit.studies import balancing_lqr as bq
+
+    sys = twip_statespace.state_space()
+    Q, R = bq.weights(dict(bq.MAXIMA, wheel_angle=bq.MAXIMA["wheel_angle"] / wheel_angle_divisor))
+    k = sys.state_labels.index("wheel_angle")
+    Q[k, k] /= weight_divisor
+    design = lqr.dlqr_gains(sys, Q, R, src.SECTION_5_4_SAMPLE_TIME.value)
+    return float(np.max(np.abs(design.poles)))
 
 
-def tip_mass_damping_ratio() -> float:
-    """``zeta`` of Eq. (7) when ``J = m L^2`` (all of the stated mass at the tip), the identified ``c`` kept."""
-    J, c, k = _denominator(tip_mass=True)
-    return c / (2.0 * math.sqrt(J * k))
+def _slowest_lqr_pole_tighter() -> float:
+    return _slowest_lqr_pole()
 
 
-def _tip_mass_mistakes() -> dict[str, float]:
-    p = PropellerPendulumParams()
-    J, c, k = _denominator(tip_mass=True)
+def _slowest_lqr_mistakes() -> dict[str, float]:
     return {
-        "the report's zeta, J not changed": p.zeta,
-        "the tip-mass natural frequency sqrt(g / L) instead of zeta": math.sqrt(k / J),
-        "c / (2 J omega_n) with the identified omega_n kept": c / (2.0 * J * p.omega_n),
+        "Bryson's maxima unchanged (the chapter's LQR)": _slowest_lqr_pole(1.0),
+        "the Q weight divided by 4 instead of the acceptable angle": _slowest_lqr_pole(1.0, EX2_WHEEL_ANGLE_FACTOR),
+        "the acceptable angle multiplied by 4 (a looser rule, not a tighter one)": _slowest_lqr_pole(
+            1.0 / EX2_WHEEL_ANGLE_FACTOR),
     }
 
 
-def _friction_mistakes() -> dict[str, float]:
-    p = PropellerPendulumParams()
+def _zero(tau: float) -> float:
+    from coursekit.design import redesign as rd
+    from coursekit.sources import cintra2021 as src
+    from coursekit.studies import balancing as bl
+
+    design, _ = rd.redesign_for_sampled_loop(bl.plant(), src.SECTION_5_3_OVERSHOOT.value,
+                                             src.SECTION_5_3_SETTLING_TIME.value, tau,
+                                             src.SECTION_5_4_SAMPLE_TIME.value)
+    return float(design.zeros[0])
+
+
+def _zero_shift() -> float:
+    """How far the redesign's zeros move (rad/s) when the filter goes from the chapter's tau to 20 ms."""
+    from coursekit.studies import balancing as bl
+
+    return _zero(EX1_FILTER_TAU) - _zero(bl.RL_TAU)
+
+
+def _zero_shift_mistakes() -> dict[str, float]:
+    from coursekit.studies import balancing as bl
+
     return {
-        "the identified plant, c not doubled": overshoot_from_damping(p.zeta),
-        "a fraction, not a percentage": doubled_friction_overshoot() / 100.0,
-        "c halved instead of doubled": overshoot_from_damping(p.zeta / FRICTION_FACTOR),
+        "the zero with tau = 20 ms itself, not its shift": _zero(EX1_FILTER_TAU),
+        "the chapter's zero, tau = 10 ms": _zero(bl.RL_TAU),
+        "the shift with its sign turned, 10 ms minus 20 ms": _zero(bl.RL_TAU) - _zero(EX1_FILTER_TAU),
     }
 
 
-def _trim_mistakes() -> dict[str, float]:
-    values = pm.numeric_values()
-    mgl_over_k = float((pm.m * pm.g * pm.L / pm.K).subs(values))
+def _nyquist_z() -> float:
+    from coursekit.studies import balancing as bl
+
+    return float(bl.nyquist_count("thesis PID").closed_loop_unstable)
+
+
+def _nyquist_mistakes() -> dict[str, float]:
+    from coursekit.studies import balancing as bl
+
+    c = bl.nyquist_count("thesis PID")
     return {
-        "the linear model's voltage, m g L theta / K": mgl_over_k * math.radians(REPORT_REFERENCE_DEG),
-        "sin of 45 read in radians": mgl_over_k * math.sin(REPORT_REFERENCE_DEG),
-        "the full-scale m g L / K, as if sin were 1": mgl_over_k,
+        "N alone: no encirclement read as a stable loop": float(c.encirclements),
+        "Z = N - P, the sign of P turned": float(c.encirclements - c.open_loop_unstable),
+        "the pole at s = 0 counted as a second unstable pole": float(c.closed_loop_unstable + 1),
     }
-
-
-def trim_voltage_at_set_point() -> float:
-    """The constant voltage (V) that holds the *nonlinear* arm at the report's set point."""
-    return float(pm.equilibrium_voltage(sp.rad(REPORT_REFERENCE_DEG)).subs(pm.numeric_values()))
 
 
 #: Chapter 10's exercises, in the order the chapter asks them.
 EXERCISES: list[Exercise] = [
     Exercise(
         id="ch10.ex1",
-        question="Double the viscous friction c of the identified plant (keep J, m g L and K): what is the "
-                 "open-loop step overshoot, in percent?",
-        answer=doubled_friction_overshoot,
-        hint="Substitute 2c into the denominator J s^2 + c s + m g L of your transfer function; then "
-             "zeta = c / (2 sqrt(J m g L)) and the overshoot is 100 exp(-pi zeta / sqrt(1 - zeta^2)).",
-        kind="change-parameter", rel_tol=5e-3, unit=" %", mistakes=_friction_mistakes),
+        question="Redo the root-locus redesign for the sampled loop with a derivative filter of tau = 20 ms "
+                 "instead of the chapter's 10 ms. How far do the redesign's zeros move, z(20 ms) - z(10 ms), "
+                 "the zeros being at s = -z (in rad/s; negative if they move towards the origin)?",
+        answer=_zero_shift,
+        hint="Run the redesign twice, with tau = 0.01 and 0.02 (rd.redesign_for_sampled_loop(G, OS, TS, tau, T) "
+             "returns the design first; its .zeros are the zeros' distances from the origin), and subtract. "
+             "The slower filter lags more at the design pole, and the design lowers its overshoot target until "
+             "the sampled loop meets the requirements, so the zeros must move.",
+        kind="design",
+        rel_tol=1e-3,
+        unit=" rad/s",
+        mistakes=_zero_shift_mistakes,
+    ),
     Exercise(
         id="ch10.ex2",
-        question="Redo the coefficient match with all of the stated mass at the tip, J = m L^2, and keep the "
-                 "identified friction c: what damping ratio zeta does the transfer function then have?",
-        answer=tip_mass_damping_ratio,
-        hint="Match J s^2 + c s + m g L to J (s^2 + 2 zeta omega_n s + omega_n^2): zeta = c / (2 sqrt(J m g L)); "
-             "put J = m L^2 with the report's m, L and the identified c. Both J and omega_n change.",
-        kind="derive", rel_tol=1e-3, mistakes=_tip_mass_mistakes),
+        question="Divide the acceptable wheel angle of Bryson's rule by 4 and redo the discrete LQR at 5 ms: "
+                 "what is the largest |z| of the closed-loop poles (the slowest pole)?",
+        answer=_slowest_lqr_pole_tighter,
+        hint="Bryson's rule weighs each state by 1/max^2, so dividing the acceptable angle by 4 multiplies its "
+             "weight by 16: build Q = diag(1/max^2) with bq.MAXIMA's wheel_angle divided by 4, R = 1/max_accel^2, "
+             "call lqr.dlqr_gains(twip_statespace.state_space(), Q, R, T) and take np.max(np.abs(design.poles)).",
+        kind="change-parameter",
+        rel_tol=1e-4,
+        mistakes=_slowest_lqr_mistakes,
+    ),
     Exercise(
         id="ch10.ex3",
-        question="Which constant voltage holds the nonlinear arm at the report's 45 degree set point?",
-        answer=trim_voltage_at_set_point,
-        hint="Set theta'' = theta' = 0 in the nonlinear balance (keep sin(theta)) and solve for V; "
-             "the linear model's voltage, m g L theta / K, is larger.",
-        kind="compute", rel_tol=1e-3, unit=" V", mistakes=_trim_mistakes),
+        question="Apply the Nyquist criterion to the thesis's PID (Eqs. (86)-(88), with the chapter's derivative "
+                 "filter) on the course's plant: with the loop bl.reduced_loop(\"thesis PID\"), count the "
+                 "clockwise encirclements N of -1 and the open loop's poles P in the right half-plane. How many "
+                 "closed-loop poles are in the right half-plane?",
+        answer=_nyquist_z,
+        hint="control.nyquist_response(L).count is N (clockwise, as the criterion counts); P is the number of "
+             "poles of L with a positive real part; the criterion says Z = N + P. A curve that does not go round "
+             "-1 is not a stable loop when the open loop is unstable.",
+        kind="compute",
+        abs_tol=1e-9,
+        mistakes=_nyquist_mistakes,
+    ),
 ]

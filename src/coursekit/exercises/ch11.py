@@ -1,112 +1,107 @@
 """Chapter 11's checked coding exercises (see :mod:`coursekit.exercises`).
 
-Both are asked on ``G(s)`` as printed (``PROPELLER.transfer_function("printed")``), the plant
-every design of the chapter starts from.
+Each answer is computed from the chapter's model, :mod:`coursekit.models.propeller`, with the
+report's parameters (:class:`coursekit.params.PropellerPendulumParams`).
 """
 
 from __future__ import annotations
 
-import numpy as np
+import math
 
-from coursekit.design.pole_placement import design_poles, pid_pole_placement
+import sympy as sp
+
+from coursekit.design.specs import overshoot_from_damping
 from coursekit.exercises import Exercise
-from coursekit.plants import PROPELLER
-from coursekit.sim.zoh import zoh_plant_polynomials
-from coursekit.studies.propeller_tuning import DESIGN_OVERSHOOT_PCT, FAR_POLE_FACTOR
+from coursekit.models import propeller as pm
+from coursekit.params import PropellerPendulumParams
+from coursekit.studies.propeller_tuning import REPORT_REFERENCE_DEG
 
-#: The sample time of the sampled proportional loop (s): the 20 ms chapter 6 chooses for this plant.
-SAMPLE_TIME = 0.02
-#: The faster settling time the retuned PID must meet (s).
-FAST_SETTLING_TIME = 1.0
+#: How many times the friction is multiplied in the change-the-damping exercise.
+FRICTION_FACTOR = 2.0
 
 
-def sampled_proportional_limit() -> float:
-    """The gain ``K`` at which ``1 + K G_zoh(z) = 0`` first has a root on the unit circle (20 ms).
+def doubled_friction_overshoot() -> float:
+    """Open-loop step overshoot (%) of the identified plant with ``c`` doubled (J, m g L, K kept)."""
+    p = PropellerPendulumParams()
+    denominator = sp.Poly(sp.denom(pm.transfer_function()), pm.s).all_coeffs()   # [J, c, m g L]
+    values = {**pm.numeric_values(p), pm.c: FRICTION_FACTOR * p.c}
+    J, c, k = (float(a.subs(values)) for a in denominator)
+    return overshoot_from_damping(c / (2.0 * math.sqrt(J * k)))
 
-    Found by bisection on the largest closed-loop pole radius (stable below, unstable above).
-    """
-    return _limit_at(SAMPLE_TIME)
+
+def _denominator(tip_mass: bool) -> tuple[float, float, float]:
+    """``(J, c, m g L)`` of Eq. (7)'s denominator, with ``J = m L^2`` when ``tip_mass``."""
+    _, den = sp.fraction(sp.cancel(pm.transfer_function()))
+    a = sp.Poly(den, pm.s).all_coeffs()
+    if tip_mass:
+        a = [coef.subs(pm.J, pm.m * pm.L**2) for coef in a]
+    values = pm.numeric_values()
+    return tuple(float(coef.subs(values)) for coef in a)  # type: ignore[return-value]
 
 
-def _proportional_limit_mistakes() -> dict[str, float]:
-    import control
+def tip_mass_damping_ratio() -> float:
+    """``zeta`` of Eq. (7) when ``J = m L^2`` (all of the stated mass at the tip), the identified ``c`` kept."""
+    J, c, k = _denominator(tip_mass=True)
+    return c / (2.0 * math.sqrt(J * k))
 
-    G = PROPELLER.transfer_function("printed")
-    delay = control.tf(*control.pade(SAMPLE_TIME / 2.0, 1))      # the hold as half a period's delay
-    gm_pade = control.stability_margins(G * delay)[0]
+
+def _tip_mass_mistakes() -> dict[str, float]:
+    p = PropellerPendulumParams()
+    J, c, k = _denominator(tip_mass=True)
     return {
-        "the hold as a first-order Pade delay of T/2 on the continuous loop": float(gm_pade),
-        "forward Euler instead of the zero-order hold": _limit_of(*_euler_polynomials()),
-        "the limit at 10 ms, half the period": _limit_at(SAMPLE_TIME / 2.0),
+        "the report's zeta, J not changed": p.zeta,
+        "the tip-mass natural frequency sqrt(g / L) instead of zeta": math.sqrt(k / J),
+        "c / (2 J omega_n) with the identified omega_n kept": c / (2.0 * J * p.omega_n),
     }
 
 
-def _euler_polynomials() -> tuple[np.ndarray, np.ndarray]:
-    import control
-
-    Gz = control.sample_system(PROPELLER.transfer_function("printed"), SAMPLE_TIME, method="euler")
-    return np.asarray(Gz.num[0][0], dtype=float), np.asarray(Gz.den[0][0], dtype=float)
-
-
-def _limit_at(sample_time: float) -> float:
-    return _limit_of(*zoh_plant_polynomials(PROPELLER.transfer_function("printed"), sample_time))
-
-
-def _limit_of(num: np.ndarray, den: np.ndarray) -> float:
-    """The smallest positive ``K`` (found by doubling, then bisection) at which ``den + K num`` has a root on
-    the unit circle."""
-    from scipy.optimize import brentq
-
-    def radius(k: float) -> float:
-        return float(np.max(np.abs(np.roots(np.polyadd(den, k * num)))))
-
-    hi = 1.0
-    while radius(hi) < 1.0:
-        hi *= 2.0
-        if hi > 1e12:
-            raise ValueError("den + K num stays inside the unit circle for every K up to 1e12")
-    return float(brentq(lambda k: radius(k) - 1.0, hi / 2.0, hi, xtol=1e-10))
-
-
-def _pid(settling_time: float, far_factor: float = FAR_POLE_FACTOR) -> tuple[float, float, float]:
-    pair = design_poles(DESIGN_OVERSHOOT_PCT, settling_time)
-    pid = pid_pole_placement(PROPELLER.transfer_function("printed"), [*pair, far_factor * pair[0].real])
-    return pid.kp, pid.ki, pid.kd
-
-
-def fast_pid() -> tuple[float, float, float]:
-    """``(Kp, Ki, Kd)`` of the pole-placement PID for the faster settling time."""
-    return _pid(FAST_SETTLING_TIME)
-
-
-def _fast_pid_mistakes() -> dict[str, tuple[float, float, float]]:
-    from coursekit.studies.propeller_tuning import DESIGN_SETTLING_TIME
-
-    kp, ki, kd = fast_pid()
+def _friction_mistakes() -> dict[str, float]:
+    p = PropellerPendulumParams()
     return {
-        "the chapter's PID, settling time not changed": _pid(DESIGN_SETTLING_TIME),
-        "(kd, ki, kp), the order turned round": (kd, ki, kp),
-        "the third pole at the pair's real part, not 5 times it": _pid(FAST_SETTLING_TIME, 1.0),
+        "the identified plant, c not doubled": overshoot_from_damping(p.zeta),
+        "a fraction, not a percentage": doubled_friction_overshoot() / 100.0,
+        "c halved instead of doubled": overshoot_from_damping(p.zeta / FRICTION_FACTOR),
     }
+
+
+def _trim_mistakes() -> dict[str, float]:
+    values = pm.numeric_values()
+    mgl_over_k = float((pm.m * pm.g * pm.L / pm.K).subs(values))
+    return {
+        "the linear model's voltage, m g L theta / K": mgl_over_k * math.radians(REPORT_REFERENCE_DEG),
+        "sin of 45 read in radians": mgl_over_k * math.sin(REPORT_REFERENCE_DEG),
+        "the full-scale m g L / K, as if sin were 1": mgl_over_k,
+    }
+
+
+def trim_voltage_at_set_point() -> float:
+    """The constant voltage (V) that holds the *nonlinear* arm at the report's set point."""
+    return float(pm.equilibrium_voltage(sp.rad(REPORT_REFERENCE_DEG)).subs(pm.numeric_values()))
 
 
 #: Chapter 11's exercises, in the order the chapter asks them.
 EXERCISES: list[Exercise] = [
     Exercise(
         id="ch11.ex1",
-        question="Sample G(s) with a zero-order hold at 20 ms and close the loop with a proportional gain K: "
-                 "at which K does the sampled loop become unstable?",
-        answer=sampled_proportional_limit,
-        hint="Use zoh_plant_polynomials(G, 0.02) for num and den, and bisect on K until the largest "
-             "|root| of den + K num is 1 (the continuous loop is stable for every K; the hold is what "
-             "destabilizes it).",
-        kind="find-limit", rel_tol=2e-4, unit=" V/rad", mistakes=_proportional_limit_mistakes),
+        question="Double the viscous friction c of the identified plant (keep J, m g L and K): what is the "
+                 "open-loop step overshoot, in percent?",
+        answer=doubled_friction_overshoot,
+        hint="Substitute 2c into the denominator J s^2 + c s + m g L of your transfer function; then "
+             "zeta = c / (2 sqrt(J m g L)) and the overshoot is 100 exp(-pi zeta / sqrt(1 - zeta^2)).",
+        kind="change-parameter", rel_tol=5e-3, unit=" %", mistakes=_friction_mistakes),
     Exercise(
         id="ch11.ex2",
-        question="Retune the pole-placement PID for a 1 s settling time (same 10 % overshoot, third pole "
-                 "5 times the pair's real part): what are (Kp, Ki, Kd)?",
-        answer=fast_pid,
-        hint="Change only the settling time in design_poles(DESIGN_OVERSHOOT_PCT, ...), then call "
-             "pid_pole_placement(G, [*pair, FAR_POLE_FACTOR * pair[0].real]); give (kp, ki, kd) in that order.",
-        kind="design", rel_tol=1e-3, mistakes=_fast_pid_mistakes),
+        question="Redo the coefficient match with all of the stated mass at the tip, J = m L^2, and keep the "
+                 "identified friction c: what damping ratio zeta does the transfer function then have?",
+        answer=tip_mass_damping_ratio,
+        hint="Match J s^2 + c s + m g L to J (s^2 + 2 zeta omega_n s + omega_n^2): zeta = c / (2 sqrt(J m g L)); "
+             "put J = m L^2 with the report's m, L and the identified c. Both J and omega_n change.",
+        kind="derive", rel_tol=1e-3, mistakes=_tip_mass_mistakes),
+    Exercise(
+        id="ch11.ex3",
+        question="Which constant voltage holds the nonlinear arm at the report's 45 degree set point?",
+        answer=trim_voltage_at_set_point,
+        hint="Set theta'' = theta' = 0 in the nonlinear balance (keep sin(theta)) and solve for V; "
+             "the linear model's voltage, m g L theta / K, is larger.",
+        kind="compute", rel_tol=1e-3, unit=" V", mistakes=_trim_mistakes),
 ]

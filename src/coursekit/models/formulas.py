@@ -34,7 +34,15 @@ from functools import lru_cache
 
 import sympy as sp
 
-from coursekit.models import inertia
+from coursekit.models import (
+    formulas_estimation,
+    formulas_firmware,
+    formulas_frequency,
+    formulas_identification,
+    formulas_requirements,
+    formulas_statespace,
+    inertia,
+)
 from coursekit.models import propeller as pm
 
 __all__ = ["FORMULAS", "agrees", "derived", "displayed", "latex"]
@@ -130,6 +138,16 @@ FORMULAS: dict[str, tuple[Callable[[], object], Callable[[], object]]] = {
                                       _derived_pid_characteristic_polynomial),
     "fast_sampled_pole": (_displayed_fast_sampled_pole, _derived_fast_sampled_pole),
 }
+#: The chapters' own formula modules (each: FORMULAS, LATEX, PAGES); merged here.
+TOPICS = (formulas_identification, formulas_requirements, formulas_firmware, formulas_statespace,
+          formulas_estimation, formulas_frequency)
+_TOPIC_LATEX: dict[str, Callable[[object], str]] = {}
+for _topic in TOPICS:
+    if set(_topic.FORMULAS) & set(FORMULAS):
+        raise ValueError(f"{_topic.__name__}: formula names {sorted(set(_topic.FORMULAS) & set(FORMULAS))} "
+                         "are taken")
+    FORMULAS.update(_topic.FORMULAS)
+    _TOPIC_LATEX.update(_topic.LATEX)
 
 
 def _lookup(name: str) -> tuple[Callable[[], object], Callable[[], object]]:
@@ -183,6 +201,8 @@ def latex(name: str) -> str:
     """LaTeX of the displayed formula ``name``, printed by SymPy from :func:`displayed` (so the page
     shows the expression the claim checks; SymPy chooses the order of factors)."""
     f = displayed(name)
+    if name in _TOPIC_LATEX:
+        return _TOPIC_LATEX[name](f)
     if name == "propeller_torque_balance":
         return pm.latex(f)
     if name == "propeller_matching":

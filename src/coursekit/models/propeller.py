@@ -32,7 +32,7 @@ the same constant ``K_m``, while its Eq. (8) uses ``K_m`` for the static gain
 (angle per volt, ``K / (m g L)``); here ``K`` is the torque constant and
 ``K_m`` the static gain, always.
 
-:func:`check_step` compares one step of a derivation that a student types in chapter 10's
+:func:`check_step` compares one step of a derivation that a student types in chapter 11's
 visible SymPy cells with the same step here. This module is over 500 lines because it holds the
 whole derivation, the report's equations as printed and that step checker, which belong together.
 """
@@ -530,7 +530,7 @@ def _residual(eq: sp.Eq) -> sp.Expr:
 
 
 def check_step(step: str, derived: object) -> StepCheck:
-    """Compare a step of chapter 10's derivation with this module's, exactly (``simplify(a - b) == 0``).
+    """Compare a step of chapter 11's derivation with this module's, exactly (``simplify(a - b) == 0``).
 
     ``step`` is the report's label: ``"Eqs. (2)-(4)"`` (the torques ``(T_g, T_v, tau)``, gravity's
     before linearizing), ``"Eq. (5)"`` (the nonlinear balance, an ``Eq``), ``"Eq. (5) linear"``

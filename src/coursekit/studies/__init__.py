@@ -11,7 +11,7 @@ lays out what they return, :mod:`coursekit.claimsets` checks the sources with th
 * :mod:`coursekit.studies.sample_time`: chapter 6, the sample-time study (the
   stability limit and its reason, the rule of thumb, the propeller's rate);
 * :mod:`coursekit.studies.firmware`: chapter 6, what cintra2021's firmware runs;
-* :mod:`coursekit.studies.propeller_tuning`: chapter 11, every tuning method of
+* :mod:`coursekit.studies.propeller_tuning`: chapter 12, every tuning method of
   teles2019 on its plant, the report's designs and the course's.
 
 This package imports only lower layers (``sim``, ``design``, ``plants``, ...),

@@ -1,4 +1,4 @@
-"""Chapter 9: controllers that balance the robot, designed by the course's methods and compared on the twin.
+"""Chapter 10: controllers that balance the robot, designed by the course's methods and compared on the twin.
 
 The designs (all on the corrected plant, for the firmware's 5 ms loop):
 

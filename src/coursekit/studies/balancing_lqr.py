@@ -1,4 +1,4 @@
-"""Chapter 9's state-feedback design: discrete LQR on the four-state model, with a steady-state Kalman filter.
+"""Chapter 10's state-feedback design: discrete LQR on the four-state model, with a steady-state Kalman filter.
 
 The gain is a discrete LQR at 5 ms with Bryson's rule (:data:`MAXIMA`: each state
 and the input weighted by one over the square of its largest acceptable value).

@@ -17,7 +17,7 @@ turns the numbers into claims).
   proportional gain alone (Section 5.2, sampled), chapter 5 steps the tilt
   reference (the simulated curve of Fig. 43) and runs the set-point programme
   of Figs. 45-46 as steps and as ramps.
-* **Propeller** (chapters 10, 11): teles2019's printed controllers that are PIDs,
+* **Propeller** (chapters 11, 12): teles2019's printed controllers that are PIDs,
   the pole-placement PID of Section 3.6 (Figure 14, Section 4.3) and the
   Ziegler-Nichols PI of Section 3.3 (Figure 13, Section 4.2), on the
   ``"printed"`` and the ``"identified"`` plant. The report simulates in
@@ -414,7 +414,7 @@ def chapter05(t_final: float = 1.0) -> Closing05:
 
 
 # --------------------------------------------------------------------------
-# chapters 10 and 11: the propeller's printed PIDs on both plants
+# chapters 11 and 12: the propeller's printed PIDs on both plants
 # --------------------------------------------------------------------------
 @dataclass(frozen=True)
 class PropellerLoop:
@@ -444,7 +444,7 @@ def _propeller_loop(controller: str, gains: tuple[float, float, float], version:
 
 @dataclass(frozen=True)
 class Closing09:
-    """Chapter 10: the report's pole-placement PID (Section 3.6) on both plants, sampled.
+    """Chapter 11: the report's pole-placement PID (Section 3.6) on both plants, sampled.
 
     ``reference_deg``: the report's set point (Section 4.3 plots the response to 45 deg;
     the loop is linear, so the unit-step response scaled by it is that response).
@@ -457,7 +457,7 @@ class Closing09:
 
 @lru_cache(maxsize=4)
 def chapter09(t_final: float = 20.0) -> Closing09:
-    """The data of chapter 10's closing section."""
+    """The data of chapter 11's closing section."""
     tf_ = validators.positive("t_final", t_final)
     loops = {v: _propeller_loop("pole-placement PID", PROPELLER_PID, v, tf_) for v in PROPELLER_VERSIONS}
     return Closing09(loops, float(teles2019.SECTION_3_3_REFERENCE.value), FIGURES["figure14"])
@@ -465,7 +465,7 @@ def chapter09(t_final: float = 20.0) -> Closing09:
 
 @dataclass(frozen=True)
 class Closing10:
-    """Chapter 11: both printed PIDs of the report (Figures 13 and 14) on both plants, sampled.
+    """Chapter 12: both printed PIDs of the report (Figures 13 and 14) on both plants, sampled.
 
     ``loops[(controller, version)]`` with ``controller`` ``"zn-pi"`` (Section 3.3,
     run for ``t_final_pi``: its slow pole needs minutes) or ``"pp-pid"`` (Section 3.6).
@@ -477,7 +477,7 @@ class Closing10:
 
 @lru_cache(maxsize=4)
 def chapter10(t_final: float = 20.0, t_final_pi: float = 600.0) -> Closing10:
-    """The data of chapter 11's closing section."""
+    """The data of chapter 12's closing section."""
     tf_ = validators.positive("t_final", t_final)
     tf_pi = validators.positive("t_final_pi", t_final_pi)
     loops: dict[tuple[str, str], PropellerLoop] = {}

@@ -1,9 +1,9 @@
-"""Chapter 11's study: every tuning method of teles2019 on its plant, the report's designs and the course's.
+"""Chapter 12's study: every tuning method of teles2019 on its plant, the report's designs and the course's.
 
 This module computes the data of the chapter (the designs, their closed loops
 and step metrics, the comparison with the identified plant, the four damping
 coefficients the report prints), and the report's PID and the course's run as
-discrete PIDs (:func:`propeller_discrete_designs`, how chapter 11 ends);
+discrete PIDs (:func:`propeller_discrete_designs`, how chapter 12 ends);
 :mod:`coursekit.views.figures.propeller` and
 :mod:`coursekit.views.figures.discrete_pid` turn them into tables and figures.
 The methods themselves live in :mod:`coursekit.design` (one module per method;
@@ -397,7 +397,7 @@ def damping_variants() -> tuple[float, float, list[DampingVariant]]:
 
 
 # --------------------------------------------------------------------------------------
-# how chapter 9 ends: the PID designs as discrete PIDs
+# how chapter 10 ends: the PID designs as discrete PIDs
 # --------------------------------------------------------------------------------------
 @dataclass(frozen=True)
 class DiscreteDesign:

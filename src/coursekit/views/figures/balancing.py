@@ -1,4 +1,4 @@
-"""Chapter 9's figures and tables: the designs that balance the robot."""
+"""Chapter 10's figures and tables: the designs that balance the robot."""
 
 from __future__ import annotations
 

@@ -16,10 +16,10 @@ notation page (``book/notation.md``), five of the robot:
   around the balancing (stability) PID, the acceleration-limited motor command, the
   steppers, the body, the IMU and the complementary filter of Eq. (103), and the
   speed estimate with its low-pass filter;
-* :func:`state_feedback_loop` (chapter 9): the discrete LQR with the Kalman
+* :func:`state_feedback_loop` (chapter 10): the discrete LQR with the Kalman
   estimator (:mod:`coursekit.studies.balancing_lqr`);
 
-and two of the propeller pendulum (chapter 11), the same functions relabelled:
+and two of the propeller pendulum (chapter 12), the same functions relabelled:
 
 * :func:`propeller_loop`: :func:`continuous_loop` with the motor voltage :math:`V(s)`
   in, the arm angle :math:`\\Theta(s)` out;
@@ -205,7 +205,7 @@ def continuous_loop(*, reference: str = "$R(s)$", error: str = "$E(s)$", control
 
 
 def propeller_loop() -> Any:
-    r"""Chapter 11's loop: unity negative feedback, :math:`e = r - \theta`, around the
+    r"""Chapter 12's loop: unity negative feedback, :math:`e = r - \theta`, around the
     controller :math:`C(s)` and the propeller pendulum
     :math:`G(s) = (K/J) / (s^2 + (c/J)s + mgL/J)` (teles2019 Section 3.1), which the
     course closes with python-control's ``feedback(C*G, 1)``
@@ -303,7 +303,7 @@ def state_feedback_loop(*, gain: str = "$-K$", gain_caption: str = "LQR gain", h
                         measured: tuple[str, str] = ("$y$", "tilt estimate,\ngyro rate,\nstep count"),
                         estimate: str = r"$\hat x[k]$", reference: tuple[str, str] | None = None,
                         output: tuple[str, str, str] | None = None) -> Any:
-    """State feedback :math:`u = -K x`, drawn by default as chapter 9's discrete LQR:
+    """State feedback :math:`u = -K x`, drawn by default as chapter 10's discrete LQR:
     :math:`u[k] = -K\\hat x[k]`, a zero-order hold, the robot, a Kalman estimator.
 
     ``hold=None`` drops the hold (a continuous loop), ``estimator=None`` feeds the
@@ -374,7 +374,7 @@ def _continuous_state_feedback(gain: str, gain_caption: str, plant: str, plant_c
 
 
 def propeller_state_feedback_loop() -> Any:
-    """Chapter 11's regulator (teles2019 Section 3.10): :math:`u = \\bar N r - K x` on the
+    """Chapter 12's regulator (teles2019 Section 3.10): :math:`u = \\bar N r - K x` on the
     measured state :math:`x = (\\theta, \\dot\\theta)`, the voltage :math:`V = u` into the
     pendulum, the angle :math:`\\theta = C x` out
     (:func:`coursekit.design.state_feedback.state_feedback_loop`)."""

@@ -2,7 +2,7 @@
 
 The data come from :mod:`coursekit.studies.discrete_pid`,
 :mod:`coursekit.studies.sample_time`, :mod:`coursekit.studies.open_closed_loop`
-(how chapter 4 ends) and :mod:`coursekit.studies.propeller_tuning` (how chapter 11
+(how chapter 4 ends) and :mod:`coursekit.studies.propeller_tuning` (how chapter 12
 ends); this module only lays them out. Tables are
 :class:`coursekit.views.tables.Table` (plain text for nbval, HTML for the book),
 the derivation is :class:`coursekit.views.tables.Markdown`, figures are
@@ -77,7 +77,7 @@ def derivation_markdown() -> Markdown:
 
 
 # --------------------------------------------------------------------------
-# tables: how chapters 4 and 9 end
+# tables: how chapters 4 and 10 end
 # --------------------------------------------------------------------------
 def twip_discrete_summary_table(sample_time: float = THESIS_SAMPLE_TIME) -> Table:
     """:func:`coursekit.studies.open_closed_loop.twip_discrete_summary`: the thesis's PID at

@@ -1,4 +1,4 @@
-"""Drawings of the propeller pendulum (chapter 10): a sketch of the machine and a free-body diagram.
+"""Drawings of the propeller pendulum (chapter 11): a sketch of the machine and a free-body diagram.
 
 Both use the symbols of the notation page (``book/notation.md``, "Propeller pendulum"):
 the arm of length $L$ and mass $m$ (rod plus motor) hangs from a pivot; $\\theta$ is measured

@@ -1,4 +1,4 @@
-"""Chapter 11's tables and figures (and chapter 10's): the propeller pendulum's tuning methods.
+"""Chapter 12's tables and figures (and chapter 11's): the propeller pendulum's tuning methods.
 
 The data come from :mod:`coursekit.studies.propeller_tuning` and
 :mod:`coursekit.design`; this module only lays them out. Tables are

@@ -1,0 +1,8 @@
+"""Chapter 8's checked coding exercises (see :mod:`coursekit.exercises`)."""
+
+from __future__ import annotations
+
+from coursekit.exercises import Exercise
+
+#: Chapter 8's exercises, in the order the chapter asks them.
+EXERCISES: list[Exercise] = []
