@@ -1005,5 +1005,35 @@ def test_every_audit_table_says_what_its_columns_hold():
     html_text = audit_table(prefix="twip.plaus")._repr_html_()
     legend = html_text.index('class="audit-legend"')
     assert legend < html_text.index("<table")
-    for word in ("published:", "recomputed:", "verdict:", "a list holds the values the quantity names", "bound"):
+    for word in ("published:", "recomputed:", "verdict:", "a list names each of its values", "bound"):
         assert word in COLUMN_LEGEND
+
+
+def _plain_numbers(value: object) -> bool:
+    return (isinstance(value, (list, tuple)) and len(value) > 1
+            and all(isinstance(v, (int, float)) and not isinstance(v, bool) for v in value))
+
+
+def test_every_list_of_numbers_in_an_audit_table_is_named():
+    """Issue 21, item 4: a claim whose published value is a list of plain numbers names each entry,
+    so an audit row reads "K_PD = 1.78; z_c = 5.33", not "[1.78, 5.33]"; a set of poles (complex)
+    or a matrix (nested lists) keeps its list form."""
+    from coursekit.claimsets.registry import default_registry
+    from coursekit.views.audit import audit_table
+
+    unnamed = [c.id for c in default_registry() if _plain_numbers(c.published) and not c.labels]
+    assert unnamed == []
+    row = next(r for r in audit_table(prefix="twip.eq78").rows() if r["id"] == "twip.eq78")
+    assert row["published"].startswith("K_PD = 1.7846; z_c = 5.3277"), row["published"]
+    assert "K_PD = 1.785" in row["recomputed"], row["recomputed"]
+
+
+def test_labels_must_match_the_published_values():
+    with pytest.raises(ValueError, match="labels has 1 names for 2 published"):
+        Claim(id="x.y", source="cintra2021", where="Eq. (1)", quantity="q", published=[1.0, 2.0], unit="",
+              verdict="reproduced", note="n", recompute=lambda: [1.0, 2.0], tolerance=Tolerance(rel=1e-3),
+              labels=("a",))
+    with pytest.raises(ValueError, match="labels must be a tuple"):
+        Claim(id="x.y", source="cintra2021", where="Eq. (1)", quantity="q", published=[1.0, 2.0], unit="",
+              verdict="reproduced", note="n", recompute=lambda: [1.0, 2.0], tolerance=Tolerance(rel=1e-3),
+              labels=["a", "b"])

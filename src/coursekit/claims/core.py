@@ -192,6 +192,9 @@ class Claim:
     tolerance: Tolerance | None = None
     cause: str | None = None
     compare: Callable[[Any, Any], bool] | None = field(default=None, compare=False)
+    #: Names of the entries when ``published`` (or the recomputed value) is a list of numbers, in
+    #: order ("m_p", "m_r"): the audit tables print each value with its name.
+    labels: tuple[str, ...] = ()
 
     def __post_init__(self) -> None:
         if not isinstance(self.id, str) or not _ID_RE.fullmatch(self.id):
@@ -236,6 +239,12 @@ class Claim:
             )
         if self.compare is not None and not callable(self.compare):
             raise ValueError(f"compare must be callable or None (claim {self.id})")
+        if not isinstance(self.labels, tuple) or not all(isinstance(x, str) and x.strip() for x in self.labels):
+            raise ValueError(f"labels must be a tuple of non-empty strings (claim {self.id})")
+        if (self.labels and isinstance(self.published, (list, tuple))
+                and len(self.published) != len(self.labels)):
+            raise ValueError(f"labels has {len(self.labels)} names for {len(self.published)} published "
+                             f"values (claim {self.id})")
 
     def evaluate(self) -> ClaimResult:
         """Recompute and compare; never raises for a failing recomputation."""

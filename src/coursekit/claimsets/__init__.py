@@ -8,6 +8,8 @@ course's one registry. Add a module here when a chapter adds claims.
 
 from __future__ import annotations
 
+import dataclasses
+
 from coursekit.claims import Claim
 from coursekit.claimsets import (
     balancing,
@@ -34,6 +36,7 @@ from coursekit.claimsets import (
     source_figures,
     twin,
     twip_model,
+    vector_labels,
 )
 
 #: The chapters' claim modules, in book order.
@@ -47,4 +50,8 @@ def all_claims() -> list[Claim]:
     out: list[Claim] = []
     for module in MODULES:
         out.extend(module.claims())
-    return out
+    named = vector_labels.LABELS
+    unknown = set(named) - {c.id for c in out}
+    if unknown:
+        raise ValueError(f"vector_labels.LABELS names claims that do not exist: {sorted(unknown)}")
+    return [dataclasses.replace(c, labels=named[c.id]) if c.id in named and not c.labels else c for c in out]

@@ -128,11 +128,6 @@ def published_pole() -> float:
     return math.sqrt(-cintra.EQ64_PLANT.value[1])
 
 
-def _all_positive(published: object, _: object) -> bool:
-    values = published if isinstance(published, (tuple, list)) else (published,)
-    return all(isinstance(v, (int, float)) and math.isfinite(v) and v > 0 for v in values)
-
-
 def _at_most(published: float, bound: float) -> bool:
     return published <= bound
 
@@ -150,6 +145,19 @@ def _ratio(a: float, b: float) -> float:
     return a / b if b else math.nan
 
 
+def _signs(*values: float) -> tuple[str, ...]:
+    """Each value's sign in words: what a plausibility check of a mass or an inertia reports."""
+    def word(v: float) -> str:
+        if not (isinstance(v, (int, float)) and math.isfinite(v)):
+            return "not a finite number"
+        return "positive" if v > 0 else ("zero" if v == 0 else "negative")
+    return tuple(word(v) for v in values)
+
+
+def _all_said_positive(_published: object, recomputed: tuple[str, ...]) -> bool:
+    return all(word == "positive" for word in recomputed)
+
+
 def claims(numbers: Mapping[str, float] | None = None) -> list[Claim]:
     """The plausibility checks of Table 3 and Eq. (64) (``numbers`` replaces Table 3's)."""
     n = dict(table3() if numbers is None else numbers)
@@ -163,15 +171,15 @@ def claims(numbers: Mapping[str, float] | None = None) -> list[Claim]:
             id=f"{PREFIX}.masses_positive", source=src, where=tab,
             quantity="chassis and wheel masses (m_p, m_r) are positive",
             published=(n["m_p"], n["m_r"]), unit="kg",
-            recompute=lambda: (0.0, 0.0), compare=_all_positive, verdict="reproduced",
-            note="Both masses are positive; recomputed is the lower bound 0.",
+            recompute=lambda: _signs(n["m_p"], n["m_r"]), compare=_all_said_positive, verdict="reproduced",
+            labels=("m_p", "m_r"), note="Both masses are positive.",
         ),
         Claim(
             id=f"{PREFIX}.inertias_positive", source=src, where=tab,
             quantity="chassis and wheel inertias (J_p, J_r) are positive",
             published=(n["J_p"], n["J_r"]), unit="kg m^2",
-            recompute=lambda: (0.0, 0.0), compare=_all_positive, verdict="reproduced",
-            note="Both inertias are positive; recomputed is the lower bound 0.",
+            recompute=lambda: _signs(n["J_p"], n["J_r"]), compare=_all_said_positive, verdict="reproduced",
+            labels=("J_p", "J_r"), note="Both inertias are positive.",
         ),
         Claim(
             id=f"{PREFIX}.chassis_inertia_box", source=src, where=tab,

@@ -23,8 +23,8 @@ _COLUMNS = ("id", "where", "quantity", "published", "recomputed", "unit", "verdi
 #: What each column holds, shown above every audit table's rows.
 COLUMN_LEGEND = (
     "Each row is one statement of a source (or of the course). published: the value as the source "
-    "prints it; recomputed: the course's own computation of it; a list holds the values the "
-    "quantity names, in the order it names them, and a bound or a check shows the limit it was "
+    "prints it; recomputed: the course's own computation of it; a list names each of its values "
+    "(a set of poles or roots is listed as it is), and a bound or a check shows the limit it was "
     "held to. verdict: reproduced (the two agree within the tolerance), differs (the cause and the "
     "note say why) or not-checkable (the source gives nothing to recompute it from)."
 )
@@ -69,8 +69,8 @@ class AuditTable:
                 "id": c.id,
                 "where": f"{c.source} {c.where}",
                 "quantity": c.quantity,
-                "published": format_value(c.published, digits=6),
-                "recomputed": format_value(r.recomputed),
+                "published": format_value(c.published, digits=6, labels=c.labels),
+                "recomputed": format_value(r.recomputed, labels=c.labels),
                 "unit": c.unit,
                 "verdict": verdict,
                 "cause": c.cause or "",

@@ -17,8 +17,13 @@ from coursekit.params import PropellerPendulumParams, TwoWheeledPendulumParams, 
 __all__ = ["Table", "derived_table", "format_value", "parameter_table"]
 
 
-def format_value(x: Any, digits: int = 4) -> str:
-    """Short, stable text for a value: ``digits`` significant figures."""
+def format_value(x: Any, digits: int = 4, labels: Sequence[str] = ()) -> str:
+    """Short, stable text for a value: ``digits`` significant figures. A list with as many
+    ``labels`` as entries is printed as ``name = value`` pairs."""
+    if labels and hasattr(x, "tolist"):
+        x = x.tolist()
+    if labels and isinstance(x, (list, tuple)) and len(x) == len(labels):
+        return "; ".join(f"{name} = {format_value(v, digits)}" for name, v in zip(labels, x))
     if x is None:
         return "—"
     if isinstance(x, bool):
