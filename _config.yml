@@ -65,6 +65,7 @@ sphinx:
     - sphinx_exercise
     - coursekit.sphinx_offline
     - coursekit.sphinx_a11y        # accessibility fixes to the theme's, MyST-NB's and docutils' markup
+    - coursekit.sphinx_layout      # pages that fit a phone: wrapping code, tables that say they scroll
   config:
     language: en
     numfig: true

@@ -58,6 +58,10 @@ ROOT = Path(__file__).resolve().parent.parent
 from axe_check import axe_if_installed, failing, run_axe  # noqa: E402
 from conftest import CHROMIUM_ARGS, CHROMIUM_PATH, Chromium, serve_directory  # noqa: E402,F401
 VIEWPORT = {"width": 1280, "height": 900}
+#: A phone (issue 22): every page is checked again at this size, and screenshotted.
+PHONE = {"width": 390, "height": 844}
+#: The smallest text a page may show, CSS px (issue 22).
+MIN_TEXT_PX = 9.0
 SCREENSHOT_SCALE = 0.75   # device pixels per CSS pixel: the layout is the same
 #: A deadline for each condition a page step waits for (loaded, typeset, images decoded): the
 #: step returns as soon as its condition holds, so this only bounds how long a broken page
@@ -542,11 +546,63 @@ def check_page(browser: Any, site: Site, rel: str, *, screenshot_dir: Path | Non
             page.screenshot(path=str(screenshot_dir / screenshot_name(rel)), full_page=FULL_SCREENSHOTS)
         if expect_url is None:  # a redirect's first document is gone once it navigates
             _weigh(responses, base, report)
+            _check_layout(page, report, VIEWPORT["width"])
+            page.set_viewport_size(PHONE)
+            _check_layout(page, report, PHONE["width"])
+            if screenshot_dir is not None:
+                page.evaluate("() => window.scrollTo(0, 0)")
+                page.screenshot(path=str(screenshot_dir / screenshot_name(rel).replace(".png", "__phone.png")),
+                                full_page=FULL_SCREENSHOTS)
     except Exception as exc:  # a timeout or a crashed page: report it with the rest
         report.add("browser", f"{type(exc).__name__}: {exc}")
     finally:
         context.close()
     return report
+
+
+_LAYOUT_JS = """(minPx) => {
+  const root = document.documentElement;
+  const out = {width: root.clientWidth, scrollWidth: root.scrollWidth, unmarked: [], small: []};
+  for (const table of document.querySelectorAll("article table")) {
+    const r = table.getBoundingClientRect();
+    if (r.width === 0) continue;
+    let box = table.parentElement;
+    while (box && box.tagName !== "ARTICLE" && !["auto", "scroll"].includes(getComputedStyle(box).overflowX)) {
+      box = box.parentElement;
+    }
+    const scrolls = box && box.tagName !== "ARTICLE" && box.scrollWidth > box.clientWidth + 1;
+    if (scrolls && !box.classList.contains("%(cls)s")) {
+      out.unmarked.push((table.querySelector("th, td") || table).textContent.trim().slice(0, 40));
+    }
+  }
+  const walker = document.createTreeWalker(document.querySelector("article") || document.body, NodeFilter.SHOW_TEXT);
+  while (walker.nextNode()) {
+    const node = walker.currentNode;
+    if (!node.textContent.trim()) continue;
+    const el = node.parentElement;
+    if (!el || el.getClientRects().length === 0) continue;
+    const size = parseFloat(getComputedStyle(el).fontSize);
+    if (size < minPx) out.small.push(size.toFixed(1) + " px: " + node.textContent.trim().slice(0, 30));
+  }
+  out.small = out.small.slice(0, 5);
+  return out;
+}""" % {"cls": "coursekit-scrolls"}
+
+
+def _check_layout(page: Any, report: PageReport, width: int) -> None:
+    """At the page's present width (every dropdown open): the page is no wider than the viewport,
+    every table wider than its box sits in a box marked as scrolling (the cue a reader sees,
+    :mod:`coursekit.sphinx_layout`), and no text is under :data:`MIN_TEXT_PX`."""
+    page.evaluate("() => document.querySelectorAll('article details').forEach(d => { d.open = true; })")
+    page.evaluate("() => window.dispatchEvent(new Event('resize'))")
+    page.wait_for_function("w => document.documentElement.dataset.coursekitLayout === String(w)", arg=width)
+    found = page.evaluate(_LAYOUT_JS, MIN_TEXT_PX)
+    if found["scrollWidth"] > found["width"] + 1:
+        report.add("layout", f"at {width} px the page is {found['scrollWidth']} px wide")
+    for head in found["unmarked"]:
+        report.add("layout", f"at {width} px a table scrolls with no cue: {head!r}")
+    for small in found["small"]:
+        report.add("layout", f"at {width} px text under {MIN_TEXT_PX:g} px: {small}")
 
 
 def _fail_if_problems(reports: list[PageReport]) -> None:
@@ -612,3 +668,52 @@ def test_pages_not_in_toc(site: Site, chromium: Chromium, built_book: Any) -> No
     for report in reports:
         _check_weight(report)
     _fail_if_problems(reports)
+
+
+# --------------------------------------------------------------------------- the phone layout
+
+_LAYOUT_PAGE = """<!doctype html><html><head><meta name="viewport" content="width=device-width">
+<style>{css}</style><script>{js}</script></head><body><article>
+<p>The loop is drawn by <code class="docutils literal notranslate"><span class="pre">{name}</span></code>.</p>
+<div class="cell_output"><div class="output text_html"><table><tr>{cells}</tr></table></div></div>
+{extra}</article></body></html>"""
+
+
+def _layout_problems(chromium: Chromium, tmp_path: Path, *, css: str, js: str, extra: str = "") -> list[str]:
+    name = "coursekit.views.figures.block_diagrams.continuous_loop_with_a_long_name"
+    cells = "".join(f"<td>column{i}_{'x' * 30}</td>" for i in range(8))
+    (tmp_path / "page.html").write_text(_LAYOUT_PAGE.format(css=css, js=js, name=name, cells=cells, extra=extra))
+    browser = chromium.require()
+    report = PageReport("page.html")
+    with serve_directory(tmp_path, name="layout-http") as base:
+        context = browser.new_context(viewport=PHONE)
+        try:
+            page = context.new_page()
+            page.set_default_timeout(TIMEOUT_MS)
+            page.goto(base + "page.html", wait_until="load")
+            if not js:  # without the course's script nothing marks the page: mark it by hand
+                page.evaluate("() => { document.documentElement.dataset.coursekitLayout = String(innerWidth); }")
+            _check_layout(page, report, PHONE["width"])
+        finally:
+            context.close()
+    return report.problems
+
+
+def test_the_phone_layout_check_fails_on_overflow_and_an_unmarked_table(chromium: Chromium, tmp_path: Path) -> None:
+    """Issue 22: without the course's stylesheet and script, a long inline code name makes the
+    page wider than the phone, and a wide table scrolls with no cue; tiny text is caught too."""
+    theme_only = "article div.cell_output div.output { overflow-x: auto; }"  # what MyST-NB's CSS does
+    problems = _layout_problems(chromium, tmp_path, css=theme_only, js="",
+                                extra='<p style="font-size:7px">a caption too small to read</p>')
+    text = "\n".join(problems)
+    assert "the page is" in text and "px wide" in text, text
+    assert "a table scrolls with no cue" in text, text
+    assert "text under 9 px: 7.0 px" in text, text
+
+
+def test_the_course_layout_fits_a_phone(chromium: Chromium, tmp_path: Path) -> None:
+    """With :mod:`coursekit.sphinx_layout`'s stylesheet and script the same page fits 390 px,
+    and the wide table's box is marked (so the reader sees the cue)."""
+    from coursekit import sphinx_layout
+
+    assert _layout_problems(chromium, tmp_path, css=sphinx_layout.CSS, js=sphinx_layout.JS) == []
