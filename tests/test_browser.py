@@ -585,6 +585,14 @@ _LAYOUT_JS = """(minPx) => {
     if (size < minPx) out.small.push(size.toFixed(1) + " px: " + node.textContent.trim().slice(0, 30));
   }
   out.small = out.small.slice(0, 5);
+  out.targets = [];
+  for (const el of document.querySelectorAll(".ckx button, .ckx input")) {
+    const r = el.getBoundingClientRect();
+    if (r.width === 0) continue;
+    const label = el.textContent.trim() || el.getAttribute("aria-labelledby") || el.type;
+    if (r.height < 40) out.targets.push(`${label} is ${r.height.toFixed(0)} px tall`);
+    if (el.type === "text" && parseFloat(getComputedStyle(el).fontSize) < 16) out.targets.push(`${label}: input text under 16 px`);
+  }
   return out;
 }""" % {"cls": "coursekit-scrolls"}
 
@@ -592,7 +600,8 @@ _LAYOUT_JS = """(minPx) => {
 def _check_layout(page: Any, report: PageReport, width: int) -> None:
     """At the page's present width (every dropdown open): the page is no wider than the viewport,
     every table wider than its box sits in a box marked as scrolling (the cue a reader sees,
-    :mod:`coursekit.sphinx_layout`), and no text is under :data:`MIN_TEXT_PX`."""
+    :mod:`coursekit.sphinx_layout`), no text is under :data:`MIN_TEXT_PX`, and the explorer's
+    buttons and inputs are at least 40 px tall, with 16 px input text (a tap does not zoom)."""
     page.evaluate("() => document.querySelectorAll('article details').forEach(d => { d.open = true; })")
     page.evaluate("() => window.dispatchEvent(new Event('resize'))")
     page.wait_for_function("w => document.documentElement.dataset.coursekitLayout === String(w)", arg=width)
@@ -603,6 +612,8 @@ def _check_layout(page: Any, report: PageReport, width: int) -> None:
         report.add("layout", f"at {width} px a table scrolls with no cue: {head!r}")
     for small in found["small"]:
         report.add("layout", f"at {width} px text under {MIN_TEXT_PX:g} px: {small}")
+    for target in found["targets"]:  # the explorer's controls, for a finger (and no zoom on a tap)
+        report.add("layout", f"at {width} px an explorer control is too small to tap: {target}")
 
 
 def _fail_if_problems(reports: list[PageReport]) -> None:

@@ -785,7 +785,7 @@ const CSS = `
 .ckx *{box-sizing:border-box}
 .ckx-top{display:flex;flex-wrap:wrap;gap:6px 12px;align-items:center;margin:0 0 6px}
 .ckx-group{display:flex;flex-wrap:wrap;gap:6px;align-items:center}
-.ckx button{font:inherit;padding:4px 10px;border:1px solid #5a5a5a;border-radius:4px;background:#fff;color:#1b1b1b;cursor:pointer;white-space:normal;text-align:center}
+.ckx button{font:inherit;min-height:44px;padding:4px 10px;border:1px solid #5a5a5a;border-radius:4px;background:#fff;color:#1b1b1b;cursor:pointer;white-space:normal;text-align:center}
 .ckx button[aria-pressed="true"]{background:#1f4e8c;border-color:#1f4e8c;color:#fff}
 .ckx button:focus-visible,.ckx input:focus-visible,.ckx canvas:focus-visible{outline:2px solid #c05000;outline-offset:2px}
 .ckx-title{margin:0 0 6px;font-size:13px;color:#333}
@@ -801,8 +801,8 @@ const CSS = `
 .ckx-controls{display:grid;grid-template-columns:max-content minmax(80px,1fr) 8em;gap:6px 10px;align-items:center;margin:10px 0 4px}
 .ckx.ckx-narrow .ckx-controls{grid-template-columns:minmax(0,1fr) 7em}
 .ckx.ckx-narrow .ckx-lab{grid-column:1/-1;margin-bottom:-4px}
-.ckx-controls input[type=range]{width:100%;margin:0}
-.ckx-controls input[type=text]{width:100%;font:inherit;padding:2px 4px;border:1px solid #5a5a5a;border-radius:3px}
+.ckx-controls input[type=range]{width:100%;margin:0;height:40px}
+.ckx-controls input[type=text]{width:100%;font:inherit;font-size:16px;min-height:40px;padding:2px 4px;border:1px solid #5a5a5a;border-radius:3px}
 .ckx-controls input[aria-invalid="true"]{border:2px solid #b00020;background:#fff0f0}
 .ckx-status{margin:6px 0 2px;font-variant-numeric:tabular-nums;overflow-wrap:anywhere}
 .ckx-msg{margin:2px 0;min-height:1.4em;overflow-wrap:anywhere}
