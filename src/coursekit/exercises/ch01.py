@@ -56,6 +56,67 @@ def _propeller_period_mistakes() -> dict[str, float]:
     }
 
 
+#: Exercise ch1.ex3: a swing test's gyro peaks (rad/s), the first and the one ``EX3_CYCLES`` periods later.
+EX3_FIRST = 1.50
+EX3_LAST = 0.95
+EX3_CYCLES = 6
+#: Exercise ch1.ex4: a measured damped swing period (s), and its damping ratio.
+EX4_PERIOD = 0.66
+EX4_ZETA = 0.02
+
+
+def _decrement_zeta() -> float:
+    import math
+
+    delta = math.log(EX3_FIRST / EX3_LAST) / EX3_CYCLES
+    return delta / math.sqrt(4 * math.pi**2 + delta**2)
+
+
+def _decrement_mistakes() -> dict[str, float]:
+    import math
+
+    delta = math.log(EX3_FIRST / EX3_LAST) / EX3_CYCLES
+    whole = math.log(EX3_FIRST / EX3_LAST)
+    return {
+        "the decrement over all six periods, not per period": whole / math.sqrt(4 * math.pi**2 + whole**2),
+        "the decrement delta itself, not zeta": delta,
+        "pi instead of 2 pi (a half-period formula)": delta / math.sqrt(math.pi**2 + delta**2),
+        "log10 instead of the natural logarithm": (math.log10(EX3_FIRST / EX3_LAST) / EX3_CYCLES)
+        / math.sqrt(4 * math.pi**2 + (math.log10(EX3_FIRST / EX3_LAST) / EX3_CYCLES) ** 2),
+        "the ratio upside down, ln(x_last / x_first)": -delta / math.sqrt(4 * math.pi**2 + delta**2),
+    }
+
+
+def _swing_inertia(subtract: bool = True, undamp: bool = True) -> float:
+    import math
+
+    from coursekit.params import TwoWheeledPendulumParams
+
+    p = TwoWheeledPendulumParams()
+    T0 = EX4_PERIOD * math.sqrt(1 - EX4_ZETA**2) if undamp else EX4_PERIOD
+    return p.m_p * p.g * p.l * T0**2 / (4 * math.pi**2) - (p.m_p * p.l**2 if subtract else 0.0)
+
+
+def _swing_inertia_answer() -> float:
+    return _swing_inertia()
+
+
+def _swing_inertia_mistakes() -> dict[str, float]:
+    import math
+
+    from coursekit.params import TwoWheeledPendulumParams
+
+    p = TwoWheeledPendulumParams()
+    return {
+        "the inertia about the axle, m_p l^2 not subtracted": _swing_inertia(subtract=False),
+        "2 pi instead of 4 pi^2 under T^2": p.m_p * p.g * p.l * EX4_PERIOD**2 / (2 * math.pi) - p.m_p * p.l**2,
+        "T instead of T^2": p.m_p * p.g * p.l * EX4_PERIOD / (4 * math.pi**2) - p.m_p * p.l**2,
+        "Table 3's J_p, not the measured one": p.J_p,
+        "T_d sqrt(1 + zeta^2) (the sign of the damping correction)":
+            p.m_p * p.g * p.l * EX4_PERIOD**2 * (1 + EX4_ZETA**2) / (4 * math.pi**2) - p.m_p * p.l**2,
+    }
+
+
 #: Chapter 1's exercises, in the order the chapter asks them.
 EXERCISES: list[Exercise] = [
     Exercise(
@@ -83,5 +144,28 @@ EXERCISES: list[Exercise] = [
         rel_tol=1e-3,
         unit=" s",
         mistakes=_propeller_period_mistakes,
+    ),
+    Exercise(
+        id="ch1.ex3",
+        question="In a swing test the gyro's positive peaks fall from 1.50 rad/s to 0.95 rad/s over six "
+                 "periods. What is the damping ratio zeta of the swing?",
+        answer=_decrement_zeta,
+        hint="The decrement is per period: delta = ln(x_first / x_last) / 6, the natural logarithm; then "
+             "zeta = delta / sqrt(4 pi^2 + delta^2).",
+        kind="compute",
+        rel_tol=1e-3,
+        mistakes=_decrement_mistakes,
+    ),
+    Exercise(
+        id="ch1.ex4",
+        question="Another chassis, with Table 3's m_p and l, swings with a damped period of 0.66 s and a "
+                 "damping ratio of 0.02. What is its J_p about its own centre of mass, in kg m^2?",
+        answer=_swing_inertia_answer,
+        hint="Undo the damping first, T_0 = T_d sqrt(1 - zeta^2); then J_p = m_p g l T_0^2 / (4 pi^2) - m_p l^2 "
+             "(the swing measures the inertia about the axle; the parallel-axis term comes off).",
+        kind="compute",
+        rel_tol=1e-3,
+        unit=" kg m^2",
+        mistakes=_swing_inertia_mistakes,
     ),
 ]
