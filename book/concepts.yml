@@ -197,26 +197,26 @@ concepts:
 chapters:
   notebooks/01_two_plants:
     teaches: [moment-of-inertia, second-order-system]
-    uses: [closed-loop, linearization, transfer-function]
+    uses: []
   notebooks/02_twip_newton_euler:
     teaches: [newton-euler, lagrange]
-    uses: [linearization, transfer-function]
+    uses: []
   notebooks/03_twip_linearization:
     teaches: [linearization, laplace, transfer-function, closed-loop, pid, zero-order-hold,
               z-plane, sample-time, difference-equation]
     uses: []
   notebooks/04_twip_open_closed_loop:
-    teaches: [poles-stability, root-locus]
-    uses: [closed-loop, hidden-pole, laplace, pid, sample-time, transfer-function, z-plane,
+    teaches: [poles-stability, root-locus, hidden-pole]
+    uses: [closed-loop, laplace, pid, sample-time, transfer-function, z-plane,
            zero-order-hold]
   notebooks/05_root_locus_design:
     teaches: [angle-condition, magnitude-condition, step-metrics, steady-state-error, biproper,
-              relative-degree, hidden-pole]
-    uses: [closed-loop, pid, poles-stability, root-locus, sample-time, second-order-system,
+              relative-degree]
+    uses: [closed-loop, hidden-pole, pid, poles-stability, root-locus, sample-time, second-order-system,
            zero-order-hold]
   notebooks/06_discrete_pid:
     teaches: [tustin]
-    uses: [closed-loop, difference-equation, hidden-pole, pid, pole-placement, relative-degree,
+    uses: [closed-loop, difference-equation, hidden-pole, pid, relative-degree,
            sample-time, step-metrics, z-plane, zero-order-hold]
   notebooks/07_firmware_twin:
     teaches: [complementary-filter, specific-force, quantization]
@@ -246,9 +246,5 @@ chapters:
 # chapter: the concepts it uses before any chapter teaches them (the reordering's backlog;
 # it only shrinks, see the top)
 known_order_violations:
-  notebooks/01_two_plants: [closed-loop, linearization, transfer-function]
-  notebooks/02_twip_newton_euler: [linearization, transfer-function]
-  notebooks/04_twip_open_closed_loop: [hidden-pole]
-  notebooks/06_discrete_pid: [pole-placement]
   notebooks/10_balancing: [controllability, state-space]
   notebooks/11_propeller_model: [pole-placement]

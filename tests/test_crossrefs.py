@@ -209,8 +209,8 @@ def _all_hits() -> list[str]:
 
 def test_course_numbers_are_found() -> None:
     chapters, sections = course_numbers()
-    assert set(range(1, 11)) <= chapters
-    assert {"1.1", "3.5", "8.6", "9.2", "10.10"} <= sections
+    assert set(range(1, 13)) <= chapters
+    assert {"1.1", "3.5", "10.6", "11.2", "12.10"} <= sections
 
 
 def test_no_plain_text_course_references() -> None:

@@ -43,7 +43,7 @@ def test_the_derivations_give_what_the_chapters_explain() -> None:
 
 
 def test_every_formula_has_a_claim_and_its_verdict_agrees() -> None:
-    assert set(FORMULA_PAGES) == set(f.FORMULAS)
+    assert set(FORMULA_PAGES) | {n for t in f.TOPICS for n in t.PAGES} == set(f.FORMULAS)
     reg = default_registry()
     results = reg.evaluate(prefix="course.formula")
     assert {r.claim.id for r in results} == {f"course.formula.{n}" for n in f.FORMULAS}

@@ -56,8 +56,8 @@ def prose_outside_exercises(cells: list[dict]) -> list[str]:
     return kept
 
 
-def test_there_are_ten_chapters() -> None:
-    assert len(NOTEBOOKS) == 10, [p.name for p in NOTEBOOKS]
+def test_there_are_twelve_chapters() -> None:
+    assert len(NOTEBOOKS) == 12, [p.name for p in NOTEBOOKS]
 
 
 @pytest.mark.parametrize("path", NOTEBOOKS, ids=lambda p: p.name)
