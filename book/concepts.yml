@@ -212,8 +212,8 @@ chapters:
   notebooks/05_root_locus_design:
     teaches: [angle-condition, magnitude-condition, step-metrics, steady-state-error, biproper,
               relative-degree]
-    uses: [closed-loop, hidden-pole, pid, poles-stability, root-locus, sample-time, second-order-system,
-           zero-order-hold]
+    uses: [closed-loop, difference-equation, hidden-pole, pid, poles-stability, root-locus, sample-time,
+           second-order-system, z-plane, zero-order-hold]
   notebooks/06_discrete_pid:
     teaches: [tustin]
     uses: [closed-loop, difference-equation, hidden-pole, pid, relative-degree,

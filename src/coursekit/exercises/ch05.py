@@ -8,6 +8,8 @@ from coursekit.exercises import Exercise
 EX1_OVERSHOOT_PCT = 5.0
 #: Exercise ch5.ex2: where the PI zero is moved (its location is s = -EX2_PI_ZERO).
 EX2_PI_ZERO = 1.0
+#: Exercise ch5.ex3: the worked design's overshoot requirement, tightened (%).
+EX3_OVERSHOOT_PCT = 2.0
 
 
 def _requirements() -> tuple[float, float]:
@@ -81,6 +83,47 @@ def _kp_mistakes() -> dict[str, float]:
     }
 
 
+def _worked_tighter():
+    from coursekit.studies import requirements_design as rd
+
+    r = rd.REQUIREMENTS
+    return rd.design_for(rd.Requirements(EX3_OVERSHOOT_PCT, r.settling_time, r.steady_state_error,
+                                         r.sample_time), n_samples=2)
+
+
+def _double_zero_tighter() -> float:
+    return float(_worked_tighter().zero)
+
+
+def _double_zero_mistakes() -> dict[str, float]:
+    import control
+
+    from coursekit.design import rootlocus as rl
+    from coursekit.studies import requirements_design as rd
+
+    d = _worked_tighter()
+    Pd, G = d.design_pole, d.plant
+    r = rd.REQUIREMENTS
+    out = {
+        "the 5 % design's zero, not redone": float(rd.worked_design().zero),
+        "the thesis's 10 % overshoot instead of 2 %": float(rd.design_for(
+            rd.Requirements(10.0, r.settling_time, r.steady_state_error, r.sample_time), n_samples=2).zero),
+        "the design pole's real part": float(-Pd.real),
+        "one zero supplying the whole angle": float(rl.zero_for_angle(Pd, d.angle_needed)),
+    }
+    wrong_angles = {
+        "the 0 deg rules (K > 0) instead of the 180 deg rules":
+            (G * control.tf([1.0], [1.0, 0.0]), -1),
+        "the PI's pole at s = 0 left out of the loop": (G, +1),
+    }
+    for name, (loop, rules) in wrong_angles.items():
+        try:
+            out[name] = float(rl.zero_for_angle(Pd, rl.angle_deficiency(loop, Pd, gain_sign=rules) / 2.0))
+        except ValueError:
+            pass                              # no real zero gives that angle: not an answer one can hand in
+    return out
+
+
 #: Chapter 5's exercises, in the order the chapter asks them.
 EXERCISES: list[Exercise] = [
     Exercise(
@@ -104,5 +147,16 @@ EXERCISES: list[Exercise] = [
         kind="change-parameter",
         rel_tol=1e-4,
         mistakes=_kp_mistakes,
+    ),
+    Exercise(
+        id="ch5.ex3",
+        question="Redo the chapter's worked design (corrected plant, settling time 1 s, K < 0, a double zero) "
+                 "for an overshoot of at most 2 %: where must the double zero z go (both zeros at s = -z)?",
+        answer=_double_zero_tighter,
+        hint="P_d = specs.design_pole(2.0, 1.0); the angle G(s)/s lacks there with rl.angle_deficiency "
+             "(gain_sign=+1, the 180 deg rules for K < 0); each zero supplies half: rl.zero_for_angle(P_d, theta/2).",
+        kind="design",
+        rel_tol=1e-4,
+        mistakes=_double_zero_mistakes,
     ),
 ]

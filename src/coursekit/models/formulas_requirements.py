@@ -9,6 +9,12 @@ Same contract as :mod:`coursekit.models.formulas` (which merges this module's ta
 * ``PAGES``: name -> (where it is shown, what the derivation is), for the claim
   ``course.formula.<name>`` (:mod:`coursekit.claimsets.course`).
 
+``double_zero_location``
+    ``z = sigma_d + omega_d / tan(theta_z / 2)``: where a double zero ``(s + z)^2`` must sit so that
+    each of its two zeros adds half of the angle ``theta_z`` at ``P_d = -sigma_d + j omega_d``;
+    derived by solving ``tan(theta_z / 2) = omega_d / (z - sigma_d)`` (the angle of the vector from
+    ``-z`` to ``P_d``) for ``z``.
+
 This module must not import :mod:`coursekit.models.formulas`.
 """
 
@@ -16,6 +22,25 @@ from __future__ import annotations
 
 from collections.abc import Callable
 
-FORMULAS: dict[str, tuple[Callable[[], object], Callable[[], object]]] = {}
+import sympy as sp
+
+z, sigma_d, omega_d, theta_z = sp.symbols("z sigma_d omega_d theta_z", positive=True)
+
+
+def _displayed_double_zero_location() -> sp.Eq:
+    return sp.Eq(z, sigma_d + omega_d / sp.tan(theta_z / 2))
+
+
+def _derived_double_zero_location() -> sp.Eq:
+    (solution,) = sp.solve(sp.Eq(sp.tan(theta_z / 2), omega_d / (z - sigma_d)), z)
+    return sp.Eq(z, solution)
+
+
+FORMULAS: dict[str, tuple[Callable[[], object], Callable[[], object]]] = {
+    "double_zero_location": (_displayed_double_zero_location, _derived_double_zero_location),
+}
 LATEX: dict[str, Callable[[object], str]] = {}
-PAGES: dict[str, tuple[str, str]] = {}
+PAGES: dict[str, tuple[str, str]] = {
+    "double_zero_location": ("Chapter 5, eq-rl-double-zero",
+                             "solving tan(theta_z/2) = omega_d/(z - sigma_d) for z"),
+}
