@@ -222,29 +222,28 @@ chapters:
     teaches: [complementary-filter, specific-force, quantization]
     uses: [difference-equation, linearization, pid, sample-time, step-metrics, z-plane]
   notebooks/08_state_space:
-    teaches: []
-    uses: []
+    teaches: [state-space, controllability, pole-placement, lqr, brysons-rule]
+    uses: [closed-loop, linearization, pid, sample-time, second-order-system, step-metrics,
+           transfer-function, z-plane, zero-order-hold]
   notebooks/09_estimation:
     teaches: []
     uses: []
   notebooks/10_balancing:
-    teaches: [lqr, brysons-rule, estimator, system-type, nyquist-frequency, bode, gain-margin,
+    teaches: [estimator, system-type, nyquist-frequency, bode, gain-margin,
               crossover, nyquist-plot, sensitivity]
-    uses: [angle-condition, closed-loop, complementary-filter, controllability, hidden-pole,
+    uses: [angle-condition, brysons-rule, closed-loop, complementary-filter, controllability, hidden-pole, lqr,
            linearization, magnitude-condition, pid, poles-stability, root-locus, sample-time,
            second-order-system, state-space, steady-state-error, step-metrics,
            transfer-function, z-plane, zero-order-hold]
   notebooks/11_propeller_model:
-    teaches: [state-space]
+    teaches: []
     uses: [closed-loop, laplace, linearization, pid, pole-placement, poles-stability,
-           sample-time, second-order-system, step-metrics, transfer-function]
+           sample-time, second-order-system, state-space, step-metrics, transfer-function]
   notebooks/12_propeller_tuning:
-    teaches: [ziegler-nichols, pole-placement, lead-lag, controllability]
-    uses: [bode, closed-loop, crossover, gain-margin, pid, poles-stability, root-locus,
+    teaches: [ziegler-nichols, lead-lag]
+    uses: [bode, closed-loop, controllability, crossover, gain-margin, pid, pole-placement, poles-stability, root-locus,
            sample-time, second-order-system, steady-state-error, step-metrics, z-plane]
 
 # chapter: the concepts it uses before any chapter teaches them (the reordering's backlog;
 # it only shrinks, see the top)
-known_order_violations:
-  notebooks/10_balancing: [controllability, state-space]
-  notebooks/11_propeller_model: [pole-placement]
+known_order_violations: {}

@@ -17,7 +17,7 @@ ALL = exercises()
 #: The exercises whose answer is not one real number, and those whose answer is a small whole number
 #: found by a scan. Typed here, not computed, so that collecting the tests computes no answer (every
 #: pytest worker collects them all); test_the_answer_kinds_are_as_listed checks both lists.
-TUPLE_ANSWERS = frozenset({"ch12.ex2"})
+TUPLE_ANSWERS = frozenset({"ch12.ex2", "ch8.ex1", "ch8.ex2"})
 WHOLE_NUMBER_ANSWERS = frozenset({"ch7.ex1", "ch10.ex3"})
 
 
