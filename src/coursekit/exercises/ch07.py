@@ -1,7 +1,7 @@
 """Chapter 7's checked coding exercises (see :mod:`coursekit.exercises`).
 
 Each runs the twin a few times (well under a second in all); the scenarios are the
-chapter's exercises ``ex-twin-kp``, ``ex-twin-imu`` and ``ex-twin-noise``.
+chapter's exercises ``ex-twin-kp``, ``ex-twin-imu``, ``ex-twin-noise`` and ``ex-twin-windup``.
 """
 
 from __future__ import annotations
@@ -85,6 +85,28 @@ def _noisy_oscillation_mistakes() -> dict[str, float]:
     }
 
 
+#: Exercise ch7.ex4's release tilt, deg (the chapter's windup experiment releases from 15 deg).
+WINDUP_TILT = 20.0
+
+
+def _clamped_peak() -> float:
+    from coursekit.studies import firmware_limits as fl
+
+    return fl.windup_run("clamp", tilt=WINDUP_TILT).peak_integrator
+
+
+def _clamped_peak_mistakes() -> dict[str, float]:
+    from coursekit.studies import firmware_limits as fl
+
+    return {
+        "no anti-windup: the free integrator's peak": fl.windup_run("none", tilt=WINDUP_TILT).peak_integrator,
+        "the listing's velocity form, not conditional integration":
+            fl.windup_run("listing", tilt=WINDUP_TILT).peak_integrator,
+        "the chapter's 15 deg release, not 20 deg": fl.windup_run("clamp").peak_integrator,
+        "the output clamp itself": fl.COMMAND_LIMIT,
+    }
+
+
 #: Chapter 7's exercises, in the order the chapter asks them.
 EXERCISES: list[Exercise] = [
     Exercise(
@@ -122,5 +144,20 @@ EXERCISES: list[Exercise] = [
         rel_tol=1e-3,
         unit=" deg",
         mistakes=_noisy_oscillation_mistakes,
+    ),
+    Exercise(
+        id="ch7.ex4",
+        question="Write the listing's PID in positional form with conditional integration (skip the period's "
+                 "integral increment when the output is clamped at +-300 and the increment pushes further): "
+                 "released from 20 deg in 1/16 step with the engage angle at 30 deg, what is the peak |I|, "
+                 "in speed units?",
+        answer=_clamped_peak,
+        hint="dI = ki/2 (e + e1); v = kp e + I + dI + kd (e - e1); u = clip(v, -300, 300); add dI to I only if "
+             "u == v or dI pulls v back towards the clamp. Run it as a law: run(Scenario(4.0, 20.0), "
+             "Hardware(microstep=16), st.CONFIGS['stability'].with_(engage_angle=30.0), law=...).",
+        kind="design",
+        rel_tol=1e-3,
+        unit=" speed units",
+        mistakes=_clamped_peak_mistakes,
     ),
 ]

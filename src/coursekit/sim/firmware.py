@@ -209,6 +209,10 @@ class FirmwareOptions:
     as printed (the command) or ``"speedMotor1"`` as ``setSpeedMotor2`` does.
     ``speed_status``: the cascade's speed loop (``speedStatus``), on as printed.
     ``engage_angle``, ``stop_angle``: degrees (``abs(currentAngle) < 5``, ``> 40``).
+    ``exact_timer``: a study's switch, not a reading of the listing (False: as printed). True
+    replaces the integer timer period (truncated, at most 65535 counts) by the real-valued one,
+    so that the step rate is exactly 25 pulses/s per speed unit, down to zero: what the loop
+    would do without the timer's quantization (chapter 7's "The firmware's own limits").
     """
 
     stability_gains: tuple[float, float, float] = src.APPENDIX_XI_STABILITY_GAINS.value
@@ -218,6 +222,7 @@ class FirmwareOptions:
     speed_status: bool = True
     engage_angle: float = float(src.APPENDIX_XI_ENGAGE_ANGLE.value)
     stop_angle: float = float(src.APPENDIX_XI_STOP_ANGLE.value)
+    exact_timer: bool = False
 
     def __post_init__(self) -> None:
         for name in ("stability_gains", "speed_gains"):
@@ -225,7 +230,7 @@ class FirmwareOptions:
             if len(gains) != 3:
                 raise ValueError(f"{name} must be three gains (Kp, Ki, Kd), got {getattr(self, name)!r}")
             object.__setattr__(self, name, gains)
-        for name in ("ta_as_printed", "speed_status"):
+        for name in ("ta_as_printed", "speed_status", "exact_timer"):
             if not isinstance(getattr(self, name), bool):
                 raise ValueError(f"{name} must be True or False, got {getattr(self, name)!r}")
         validators.choice("motor1_direction", self.motor1_direction, ("tspeed", "speedMotor1"))
@@ -368,6 +373,13 @@ class Firmware:
         self.speed_motor[motor] = speed
         tests_command = motor == 0 and self.options.motor1_direction == "tspeed"
         self.ocr[motor], self.dir[motor] = timer_period(speed, tspeed if tests_command else speed)
+        if self.options.exact_timer:
+            # the study's ideal timer: OCR + 1 = 2 MHz / (25 |speed|), not truncated, no longest period
+            if speed == 0:
+                self.ocr[motor], self.dir[motor] = int(_TIMER_MAX), 0
+            else:
+                self.ocr[motor] = _TIMER_HZ / (abs(speed) * _PULSES_PER_UNIT) - 1.0   # type: ignore[assignment]
+                self.dir[motor] = 1 if speed > 0 else -1
 
     def timer_compare(self, motor: int, pulses: int = 1) -> None:
         """``ISR(TIMER1_COMPA_vect)`` / ``ISR(TIMER3_COMPA_vect)``, ``pulses`` times: unless the motor's
