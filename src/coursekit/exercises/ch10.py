@@ -86,6 +86,38 @@ def _nyquist_mistakes() -> dict[str, float]:
     }
 
 
+#: Exercise ch10.ex4: the loop's delay is multiplied by this factor.
+EX4_DELAY_FACTOR = 2.0
+
+
+def _window_top(delay: float) -> float:
+    from coursekit.studies import balancing_frequency as bf
+
+    return bf.crossover_window(delay=delay).high
+
+
+def _doubled_delay_top() -> float:
+    """The largest crossover the 1 rad budget allows with the loop's delay doubled, rad/s."""
+    from coursekit.studies import balancing_frequency as bf
+
+    return _window_top(EX4_DELAY_FACTOR * bf.loop_delay())
+
+
+def _doubled_delay_mistakes() -> dict[str, float]:
+    import math
+
+    from coursekit.studies import balancing_frequency as bf
+
+    top = _doubled_delay_top()
+    return {
+        "the chapter's upper edge, the delay not doubled": _window_top(bf.loop_delay()),
+        "the upper edge doubled instead of halved": 4.0 * top,
+        "only the gyro's delay doubled": _window_top(bf.loop_delay(2 * bf.GYRO_DELAY, bf.HOLD_DELAY)),
+        "the hold's half period left out": _window_top(2 * bf.GYRO_DELAY),
+        "in hertz, not rad/s": top / (2 * math.pi),
+    }
+
+
 #: Chapter 10's exercises, in the order the chapter asks them.
 EXERCISES: list[Exercise] = [
     Exercise(
@@ -128,5 +160,17 @@ EXERCISES: list[Exercise] = [
         kind="compute",
         abs_tol=1e-9,
         mistakes=_nyquist_mistakes,
+    ),
+    Exercise(
+        id="ch10.ex4",
+        question="Double the loop's delay (the gyro filter's and the hold's half period together) and keep the "
+                 "1 rad phase budget: what is the largest crossover frequency the budget allows, in rad/s?",
+        answer=_doubled_delay_top,
+        hint="A delay tau costs w tau rad of phase at w, so the budget caps the crossover at budget / tau: "
+             "bf.crossover_window(delay=2 * bf.loop_delay()).high, or 1 / (2 (T/2 + the gyro's delay)).",
+        kind="change-parameter",
+        rel_tol=1e-4,
+        unit=" rad/s",
+        mistakes=_doubled_delay_mistakes,
     ),
 ]

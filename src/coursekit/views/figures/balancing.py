@@ -13,9 +13,11 @@ from matplotlib.figure import Figure
 
 from coursekit.design.redesign import Redesign, SampledCheck
 from coursekit.studies.balancing import Comparison, Margins
+from coursekit.studies.balancing_frequency import Sensitivities, Window
 from coursekit.views.tables import Table
 
-__all__ = ["comparison_table", "frequency_figure", "margins_table", "nyquist_count_figure", "redesign_figure"]
+__all__ = ["comparison_table", "crossover_window_figure", "frequency_figure", "margins_table", "nyquist_count_figure",
+           "redesign_figure", "sensitivity_figure"]
 
 
 def redesign_figure(design: Redesign, check: SampledCheck, plant: control.TransferFunction,
@@ -148,3 +150,63 @@ def comparison_table(rows: Sequence[Comparison]) -> Table:
     return Table(["design", "step mode", "balances from 5 deg", "recoverable tilt (deg)", "largest push (N s)",
                   "drift after 0.2 N s (mm)", "peak speed (of 300 units)", "periods cut by MAX_ACCEL (%)",
                   "command noise (units, std)"], out)
+
+
+def sensitivity_figure(designs: Mapping[str, tuple[Sensitivities, Sensitivities]]) -> Figure:
+    """The magnitudes of S, T, PS and CS against frequency, one panel each, for every design
+    (``{name: (design loop, with the lags)}``): solid on the design's loop, dashed with the gyro's
+    filter and the hold's lag; on the |CS| panel, where the noise band (twice the unstable pole) starts."""
+    fig, axes = plt.subplots(2, 2, figsize=(11.0, 7.8), sharex=True)
+    panels = (("S", "|S|: disturbance at the tilt to the tilt"), ("T", "|T|: tilt-sensor noise into the tilt"),
+              ("PS", "|PS|: tilt (rad) per rad/s added to the wheel command"),
+              ("CS", "|CS|: wheel command (rad/s) per rad of tilt noise"))
+    for ax, (key, title) in zip(axes.ravel(), panels):
+        for i, (name, (bare, lagged)) in enumerate(designs.items()):
+            ax.loglog(bare.w, getattr(bare, key), color=f"C{i}", lw=1.6, label=name)
+            ax.loglog(lagged.w, getattr(lagged, key), color=f"C{i}", lw=1.1, ls="--",
+                      label=f"{name}, with the lags")
+        if key in ("S", "T"):
+            ax.axhline(1.0, color="0.5", lw=0.8, ls=":")
+            ax.set_ylim(1e-3, 10.0)
+        elif key == "PS":
+            ax.set_ylim(1e-5, 0.2)
+        else:
+            band = next(iter(designs.values()))[0].noise_band
+            ax.axvline(band, color="0.4", lw=0.9, ls=":")
+            ax.annotate("2p", (band, 3e3), xytext=(5, 0), textcoords="offset points",
+                        fontsize=9, color="0.3")
+        ax.set_title(title, fontsize=10)
+        ax.tick_params(labelsize=9)
+        ax.grid(True, which="major", color="0.9", lw=0.6)
+    axes[0, 0].set_xlim(1e-1, 1e3)
+    for ax in axes[1]:
+        ax.set_xlabel("frequency (rad/s)", fontsize=10)
+    handles, labels = axes[0, 0].get_legend_handles_labels()
+    fig.legend(handles, labels, fontsize=9, loc="lower center", ncol=len(designs), frameon=False)
+    fig.tight_layout(rect=(0, 0.09, 1, 1))
+    return fig
+
+
+def crossover_window_figure(window: Window, crossovers: Mapping[str, float]) -> Figure:
+    """The crossover window ``[factor p, budget/delay]`` on a log frequency axis, with each design's
+    crossover on its own row."""
+    names = list(crossovers)
+    fig, ax = plt.subplots(figsize=(9.0, 1.2 + 0.6 * len(names)))
+    ax.axvspan(window.low, window.high, color="C2", alpha=0.15, lw=0)
+    ax.axvline(window.pole, color="C3", lw=1.0, ls=":")
+    for x, text in ((window.pole, f"p = {window.pole:.1f}"), (window.low, f"{window.factor:g} p = {window.low:.1f}"),
+                    (window.high, f"{window.budget:g} rad / {1000 * window.delay:.1f} ms = {window.high:.0f}")):
+        ax.axvline(x, color="0.3" if x != window.pole else "C3", lw=1.0, ls="-" if x != window.pole else ":")
+        ax.annotate(text, (x, len(names) - 0.4), xytext=(4, 0), textcoords="offset points", fontsize=9, va="bottom")
+    for i, name in enumerate(names):
+        wc = crossovers[name]
+        ax.plot([wc], [i], "o", ms=9, color=f"C{i}")
+        ax.annotate(f"{name}: {wc:.1f} rad/s", (wc, i), xytext=(9, -4), textcoords="offset points", fontsize=9.5)
+    ax.set_xscale("log")
+    ax.set_xlim(window.pole / 2, window.high * 3)
+    ax.set_ylim(-0.6, len(names) + 0.2)
+    ax.set_yticks([])
+    ax.set_xlabel("crossover frequency (rad/s); shaded: the window", fontsize=10)
+    ax.tick_params(labelsize=9)
+    fig.tight_layout()
+    return fig
