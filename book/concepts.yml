@@ -132,7 +132,27 @@ concepts:
     glossary: true
   quantization:
     term: quantization
+    pt: quantização
     signs: ['quantiz']
+    glossary: true
+  saturation:
+    term: saturation
+    pt: saturação
+    signs: ['saturat']
+    glossary: true
+  integrator-windup:
+    term: integrator windup
+    signs: ['wind up', 'winds up', 'windup']
+    glossary: true
+  anti-windup:
+    term: anti-windup
+    signs: ['anti-windup']
+    glossary: true
+  limit-cycle:
+    term: limit cycle
+    pt: ciclo limite
+    signs: ['limit cycle']
+    glossary: true
   state-space:
     term: state space
     pt: espaço de estados
@@ -182,9 +202,33 @@ concepts:
     pt: função de sensibilidade
     signs: ['\|S\|', 'sensitivity function']
     glossary: true
+  sensitivity-functions:
+    term: four sensitivity functions
+    pt: funções de sensibilidade
+    signs: ['four sensitivity functions', '\|PS\|', '\|CS\|']
+    glossary: true
+  bode-integral:
+    term: Bode's sensitivity integral
+    pt: integral de sensibilidade de Bode
+    signs: ["Bode's sensitivity integral", '(?<!-)waterbed']
+    glossary: true
+  crossover-window:
+    term: crossover window
+    pt: janela de cruzamento
+    signs: ['crossover window']
+    glossary: true
   ziegler-nichols:
     term: Ziegler–Nichols rules
     signs: ['Ziegler']
+  observability:
+    term: observability
+    pt: observabilidade
+    signs: ['observab']
+    glossary: true
+  parity-interlacing:
+    term: parity interlacing property
+    signs: ['parity interlacing', 'strongly stabiliz', 'strong stabiliz']
+    glossary: true
   pole-placement:
     term: pole placement
     pt: alocação de polos
@@ -219,19 +263,22 @@ chapters:
     uses: [closed-loop, difference-equation, hidden-pole, pid, relative-degree,
            sample-time, step-metrics, z-plane, zero-order-hold]
   notebooks/07_firmware_twin:
-    teaches: [complementary-filter, specific-force, quantization]
+    teaches: [complementary-filter, specific-force, quantization, saturation, integrator-windup, anti-windup,
+              limit-cycle]
     uses: [difference-equation, linearization, pid, sample-time, step-metrics, z-plane]
   notebooks/08_state_space:
     teaches: [state-space, controllability, pole-placement, lqr, brysons-rule]
     uses: [closed-loop, linearization, pid, sample-time, second-order-system, step-metrics,
            transfer-function, z-plane, zero-order-hold]
   notebooks/09_estimation:
-    teaches: []
-    uses: []
+    teaches: [estimator, observability, parity-interlacing, crossover]
+    uses: [closed-loop, complementary-filter, hidden-pole, lqr, pid, pole-placement, poles-stability,
+           sample-time, specific-force, state-space, transfer-function, tustin, zero-order-hold]
   notebooks/10_balancing:
-    teaches: [estimator, system-type, nyquist-frequency, bode, gain-margin,
-              crossover, nyquist-plot, sensitivity]
-    uses: [angle-condition, brysons-rule, closed-loop, complementary-filter, controllability, hidden-pole, lqr,
+    teaches: [system-type, nyquist-frequency, bode, gain-margin, nyquist-plot, sensitivity,
+              sensitivity-functions, bode-integral, crossover-window]
+    uses: [angle-condition, brysons-rule, closed-loop, complementary-filter, controllability, crossover,
+           estimator, hidden-pole, lqr, observability, relative-degree,
            linearization, magnitude-condition, pid, poles-stability, root-locus, sample-time,
            second-order-system, state-space, steady-state-error, step-metrics,
            transfer-function, z-plane, zero-order-hold]

@@ -18,7 +18,7 @@ ALL = exercises()
 #: found by a scan. Typed here, not computed, so that collecting the tests computes no answer (every
 #: pytest worker collects them all); test_the_answer_kinds_are_as_listed checks both lists.
 TUPLE_ANSWERS = frozenset({"ch12.ex2", "ch8.ex1", "ch8.ex2"})
-WHOLE_NUMBER_ANSWERS = frozenset({"ch7.ex1", "ch10.ex3"})
+WHOLE_NUMBER_ANSWERS = frozenset({"ch7.ex1", "ch9.ex3", "ch10.ex3"})
 
 
 def _wrong_value(want):
