@@ -14,6 +14,7 @@ import sympy as sp
 
 from coursekit.claims import Claim, Tolerance
 from coursekit.studies import estimation as es
+from coursekit.sources import cintra2021 as _CINTRA
 
 _COURSE = "course2026"
 _WHERE = "Chapter 9, "
@@ -29,9 +30,10 @@ def _firmware_tau_by_running() -> float:
     fw.angle = 0.0
     T = es.SAMPLE_TIME
     errors = []
-    target = math.degrees(math.atan2(286, 16384))
+    one_g = _CINTRA.APPENDIX_XV_IMU_CONFIG.value[2]           # accelerometer LSB per g
+    target = math.degrees(math.atan2(286, one_g))
     for _ in range(50):
-        errors.append(target - fw.compute_angle(286, 16384, 0, T))
+        errors.append(target - fw.compute_angle(286, one_g, 0, T))
     ratio = float(np.median(np.array(errors[1:]) / np.array(errors[:-1])))
     return ratio * T / (1.0 - ratio)
 
@@ -40,8 +42,9 @@ def _imu_noise_by_sampling() -> list[float]:
     """The standard deviations of ``atan2(ay, az)`` and of ``gx`` (rad/s) from the twin's sensor at rest."""
     from coursekit.sim.imu import ImuModel
 
-    imu = ImuModel(height=0.0, period=es.SAMPLE_TIME, g=9.81, noise=True, seed=11)
-    imu.reset(0.0, 9.81, 0.0)
+    g = _CINTRA.TABLE3_GRAVITY.value
+    imu = ImuModel(height=0.0, period=es.SAMPLE_TIME, g=g, noise=True, seed=11)
+    imu.reset(0.0, g, 0.0)
     reads = [imu.read() for _ in range(20000)]
     tilt = np.array([math.atan2(r.ay, r.az) for r in reads])
     rate = np.array([r.gx for r in reads]) / imu.gyro_lsb

@@ -19,6 +19,7 @@ import math
 import numpy as np
 
 from coursekit.claims import Claim, Tolerance
+from coursekit.sources import cintra2021 as _CINTRA
 
 _COURSE = "course2026"
 _WHERE = "Chapter 7, sec-twin-limits"
@@ -59,7 +60,7 @@ def _gyro_lsb_from_imu_model() -> float:
     from coursekit.sim.imu import ImuModel
 
     fl = _fl()
-    imu = ImuModel(0.0, fl.PERIOD, 9.81)
+    imu = ImuModel(0.0, fl.PERIOD, _CINTRA.TABLE3_GRAVITY.value)
     return 1e6 * math.degrees(fl.PERIOD / imu.gyro_lsb)
 
 
@@ -182,14 +183,14 @@ def claims() -> list[Claim]:
         Claim(
             id="course.ch7.limits.speed_limit_rpm_16", source=_COURSE, where=_WHERE,
             quantity="MAX_SPEED (300 speed units) as a wheel speed in 1/16 step",
-            published=300.0 * 25.0 * 60.0 / 3200.0, unit="RPM",
+            published=300.0 * 25.0 * 60.0 / _CINTRA.TABLE2_PULSES_PER_REV.value[-1], unit="RPM",
             recompute=lambda: _speed_limit_rpm(16), tolerance=Tolerance(rel=1e-9), verdict="reproduced",
             note="300 units x 25 pulses/s / 3200 pulses per revolution, by the balance laws' unit conversion."),
         Claim(
             id="course.ch7.limits.accel_lsb_tilt", source=_COURSE, where=_WHERE,
             quantity="tilt of one accelerometer LSB of ay at upright (+-2 g, 16384 LSB/g)",
             published=fl.quanta()["accel_lsb_tilt_deg"], unit="deg",
-            recompute=lambda: math.degrees(1.0 / 16384.0), tolerance=Tolerance(rel=1e-6),
+            recompute=lambda: math.degrees(1.0 / _CINTRA.APPENDIX_XV_IMU_CONFIG.value[2]), tolerance=Tolerance(rel=1e-6),
             verdict="reproduced", note="The small-angle value 1/16384 rad agrees with atan2(1, 16384)."),
         Claim(
             id="course.ch7.limits.timer_floor", source=_COURSE, where=_WHERE,

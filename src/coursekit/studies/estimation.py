@@ -94,8 +94,9 @@ class ImuNoise:
 def imu_noise(period: float = SAMPLE_TIME) -> ImuNoise:
     """The twin's MPU-6050 noise, converted to the tilt and the rate (near the upright ``ay/az`` is the tilt)."""
     T = validators.sample_time(period)
-    imu = ImuModel(height=0.0, period=T, g=9.81)
-    accel_lsb_per_g = imu.accel_lsb * 9.81
+    g = src.TABLE3_GRAVITY.value
+    imu = ImuModel(height=0.0, period=T, g=g)
+    accel_lsb_per_g = imu.accel_lsb * g
     gyro_deadzone = src.APPENDIX_XV_DEADZONES.value[1]
     return ImuNoise(imu.accel_sigma / accel_lsb_per_g, imu.gyro_sigma / imu.gyro_lsb,
                     gyro_deadzone / imu.gyro_lsb)

@@ -236,7 +236,7 @@ def swing_trajectory(params: TwoWheeledPendulumParams | None = None, *,
 
 
 def gyro_record(t: np.ndarray, rate: np.ndarray, *, seed: int = 0, noise: bool = True,
-                period: float = LOOP_PERIOD, g: float = 9.807) -> np.ndarray:
+                period: float = LOOP_PERIOD, g: float = cintra2021.TABLE3_GRAVITY.value) -> np.ndarray:
     """What the firmware reads from the gyro, rad/s, one reading per sample of ``rate`` (rad/s):
     :class:`coursekit.sim.imu.ImuModel` with its filter, noise, calibration residue and rounding."""
     t, rate = _record(t, rate)

@@ -50,7 +50,7 @@ def filter_sketch() -> Any:
     ax.annotate("", xy=(3.2, 3.0), xytext=(2.2, 3.0), arrowprops=arrow)
     ax.annotate("", xy=(3.4, 1.0), xytext=(2.2, 1.0), arrowprops=arrow)
     ax.annotate("", xy=(6.75, 2.2), xytext=(5.4, 3.0), arrowprops=arrow)
-    ax.annotate("", xy=(6.75, 1.8), xytext=(5.2, 1.0), arrowprops=arrow)
+    ax.annotate("", xy=(6.75, 1.75), xytext=(5.2, 1.0), arrowprops=arrow)
     ax.annotate("", xy=(8.5, 2.0), xytext=(7.3, 2.0), arrowprops=arrow)
     ax.text(4.3, 3.75, "low-pass: trusted slowly", fontsize=9, ha="center")
     ax.text(4.3, 0.2, r"the rate's integral $1/s$, high-passed by $\tau s/(\tau s+1)$", fontsize=9, ha="center")
@@ -91,7 +91,7 @@ def loop_figure(traces: Sequence[es.LoopTrace]) -> Any:
     for tr in traces:
         colour = _COLOURS.get(tr.estimator, None)
         thin = tr.estimator == "accelerometer alone"
-        style = {"color": colour, "lw": 0.6 if thin else 1.6, "alpha": 0.45 if thin else 1.0, "label": tr.estimator}
+        style = {"color": colour, "lw": 0.6 if thin else 1.6, "alpha": 0.4 if thin else 1.0, "label": tr.estimator}
         ax1.plot(tr.time, np.degrees(tr.estimate - tr.tilt), **style)
         ax2.plot(tr.time, tr.command, **style)
     ax1.set_ylabel("estimate - tilt (deg)", fontsize=10)

@@ -90,7 +90,7 @@ def propeller_loops_figure(loops: PropellerLoops, overshoot_pct: float, settling
             va="bottom", fontsize=FONT, color="C3")
     ax.axhspan(0.98, 1.02, color="0.85", zorder=0)
     ax.axvline(settling_time, color="C3", ls="--", lw=1.0)
-    ax.text(settling_time + 0.04, 0.1, f"required\nsettling {settling_time:g} s", fontsize=FONT, color="C3",
+    ax.text(settling_time + 0.05, 0.1, f"required\nsettling {settling_time:g} s", fontsize=FONT, color="C3",
             va="bottom")
     ax.set_ylim(0.0, 1.32)
     ax.set_ylabel("angle / reference")
