@@ -602,6 +602,11 @@ def _check_layout(page: Any, report: PageReport, width: int) -> None:
     every table wider than its box sits in a box marked as scrolling (the cue a reader sees,
     :mod:`coursekit.sphinx_layout`), no text is under :data:`MIN_TEXT_PX`, and the explorer's
     buttons and inputs are at least 40 px tall, with 16 px input text (a tap does not zoom)."""
+    loaded = page.evaluate("() => !!document.querySelector('script[src*=\"coursekit-layout.js\"]') || "
+                           "document.documentElement.dataset.coursekitLayout !== undefined")
+    if not loaded:
+        report.add("layout", "the page does not load _static/coursekit-layout.js (coursekit.sphinx_layout)")
+        return
     page.evaluate("() => document.querySelectorAll('article details').forEach(d => { d.open = true; })")
     page.evaluate("() => window.dispatchEvent(new Event('resize'))")
     page.wait_for_function("w => document.documentElement.dataset.coursekitLayout === String(w)", arg=width)
