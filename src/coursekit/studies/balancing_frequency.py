@@ -29,6 +29,7 @@ import control
 import numpy as np
 from scipy import integrate
 
+from coursekit.models.diskcache import disk_cached
 from coursekit import validators
 from coursekit.design import redesign as rd
 from coursekit.sim.imu import DATASHEET
@@ -270,6 +271,7 @@ def crossover_window(delay: float | None = None, budget: float = DELAY_PHASE_BUD
     return Window(factor * p, budget / tau, p, tau, budget, factor)
 
 
+@disk_cached
 def crossovers() -> dict[str, float]:
     """Each design's continuous crossover, rad/s (:func:`coursekit.studies.balancing.margins`)."""
     return {d: float(bl.margins(d, None).crossover) for d in DESIGNS}

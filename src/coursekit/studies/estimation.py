@@ -33,6 +33,7 @@ from functools import lru_cache
 import control
 import numpy as np
 
+from coursekit.models.diskcache import disk_cached
 from coursekit import validators
 from coursekit.design import lqr
 from coursekit.models import twip_statespace
@@ -256,6 +257,7 @@ def _stable(poles: np.ndarray) -> bool:
 
 
 @lru_cache(maxsize=4)
+@disk_cached
 def scan_stable_controllers(points: int = 9) -> dict[str, int]:
     """How many stable controllers of the tilt from the wheel rate stabilize it, counted on a grid.
 
@@ -433,6 +435,7 @@ def _metrics(trace: LoopTrace, settle: float) -> tuple[float, float, float, bool
 
 
 @lru_cache(maxsize=8)
+@disk_cached
 def closed_loop_noise(seeds: int = 5, duration: float = 6.0, settle: float = 2.0, release_deg: float = 3.0,
                       period: float = SAMPLE_TIME) -> tuple[ClosedLoopNoise, ...]:
     """Each of :data:`ESTIMATORS` feeding the root-locus PID (chapter 10's redesign, Tustin at ``period``)

@@ -39,6 +39,7 @@ from typing import Any
 
 import numpy as np
 
+from coursekit.models.diskcache import disk_cached
 from coursekit import validators
 from coursekit.sim.imu import DATASHEET
 from coursekit.sim.twin import MICROSTEPS, Hardware, Scenario, TwinRun, corrected_params, run
@@ -215,6 +216,7 @@ def windup_run(controller: str, microstep: int = WINDUP_CASE["microstep"], tilt:
     return WindupRun(controller, r.t, r.tilt, integ, r.command, r.fell, r.balanced)
 
 
+@disk_cached
 def windup_runs() -> dict[str, WindupRun]:
     """:func:`windup_run` for the listing's ``dPID`` and each anti-windup choice."""
     return {c: windup_run(c) for c in ("listing", *ANTI_WINDUP)}
@@ -369,6 +371,7 @@ def exact_timer_release(microstep: int) -> TwinRun:
     return run(Scenario(6.0, src.FIG43_RELEASE_ANGLE.value, name="release"), Hardware(microstep=microstep), opts)
 
 
+@disk_cached
 def limit_cycles() -> list[LimitCycle]:
     """:class:`LimitCycle` per micro-step mode."""
     floor = TIMER_HZ / (TIMER_MAX + 1)

@@ -35,6 +35,7 @@ import control
 import numpy as np
 import sympy as sp
 
+from coursekit.models.diskcache import disk_cached
 from coursekit import validators
 from coursekit.design import lqr
 from coursekit.design.pole_placement import design_poles
@@ -205,6 +206,7 @@ class PolePlacement:
     closed_loop_poles: tuple[complex, complex]
 
 
+@disk_cached
 def pole_placement(overshoot_pct: float = OVERSHOOT_PCT, settling_time: float = SETTLING_TIME) -> PolePlacement:
     """``u = Nbar r - K x`` on the identified propeller with the dominant pair of the requirement
     (:func:`coursekit.design.pole_placement.design_poles`)."""
@@ -249,6 +251,7 @@ def _rational(x: float) -> sp.Rational:
     return sp.nsimplify(float(x), rational=True)
 
 
+@disk_cached
 def riccati_by_hand(Q: object = None, R: object = None) -> RiccatiSolution:
     """Solve ``A'P + P A - P B R^-1 B' P + Q = 0`` for a symmetric ``P`` in SymPy (the three
     entries of the 2 x 2 case), keep the positive-definite root and return ``K = R^-1 B' P``.
@@ -286,6 +289,7 @@ def propeller_lqr(r_factor: float = 1.0) -> lqr.StateFeedbackDesign:
     return lqr.lqr_gains(propeller_system(), Q, R * f)
 
 
+@disk_cached
 def r_sweep(factors: Sequence[float] = R_FACTORS) -> np.ndarray:
     """The propeller's closed-loop LQR poles for ``R = factor x R_Bryson``: shape ``(len, 2)``,
     the upper pole first."""
