@@ -274,8 +274,26 @@ def identify_swing(t: object, rate: object, params: TwoWheeledPendulumParams | N
     return SwingEstimate(period, delta, zeta, inertia_from_swing(period, zeta, p.m_p, p.l, p.g))
 
 
+class _OverSeeds:
+    """Mean and spread over the noise seeds of one field of the ``estimates`` (a lab's result)."""
+
+    estimates: tuple
+
+    def _values(self, name: str) -> np.ndarray:
+        fields = self.estimates[0].__dataclass_fields__
+        if name not in fields:
+            raise ValueError(f"name must be one of {sorted(fields)}, got {name!r}")
+        return np.array([getattr(e, name) for e in self.estimates])
+
+    def mean(self, name: str) -> float:
+        return float(np.mean(self._values(name)))
+
+    def std(self, name: str) -> float:
+        return float(np.std(self._values(name), ddof=1))
+
+
 @dataclass(frozen=True)
-class SwingLab:
+class SwingLab(_OverSeeds):
     """The swing test over noise seeds (see :func:`swing_lab`)."""
 
     truth: TwoWheeledPendulumParams
@@ -289,18 +307,6 @@ class SwingLab:
     reading: np.ndarray
     peak_times: np.ndarray
     peak_heights: np.ndarray
-
-    def _values(self, name: str) -> np.ndarray:
-        fields = self.estimates[0].__dataclass_fields__
-        if name not in fields:
-            raise ValueError(f"name must be one of {sorted(fields)}, got {name!r}")
-        return np.array([getattr(e, name) for e in self.estimates])
-
-    def mean(self, name: str) -> float:
-        return float(np.mean(self._values(name)))
-
-    def std(self, name: str) -> float:
-        return float(np.std(self._values(name), ddof=1))
 
     @property
     def J_p_true(self) -> float:
@@ -413,7 +419,7 @@ def identify_step(t: object, angle: object, params: PropellerPendulumParams | No
 
 
 @dataclass(frozen=True)
-class StepLab:
+class StepLab(_OverSeeds):
     """The propeller's step over noise seeds (see :func:`step_lab`)."""
 
     truth: PropellerPendulumParams
@@ -422,18 +428,6 @@ class StepLab:
     t: np.ndarray
     reading: np.ndarray
     clean: np.ndarray
-
-    def _values(self, name: str) -> np.ndarray:
-        fields = self.estimates[0].__dataclass_fields__
-        if name not in fields:
-            raise ValueError(f"name must be one of {sorted(fields)}, got {name!r}")
-        return np.array([getattr(e, name) for e in self.estimates])
-
-    def mean(self, name: str) -> float:
-        return float(np.mean(self._values(name)))
-
-    def std(self, name: str) -> float:
-        return float(np.std(self._values(name), ddof=1))
 
     @property
     def report(self) -> dict[str, float]:
