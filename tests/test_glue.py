@@ -33,7 +33,6 @@ def test_every_chapter_imports_glue_from_the_package_after_its_version_check() -
     """A downloaded chapter must not need MyST-NB: its first code cell checks coursekit and then
     imports glue from it, never from myst_nb."""
     import json
-    import re
     from pathlib import Path
 
     for path in sorted((Path(__file__).resolve().parent.parent / "notebooks").glob("*.ipynb")):
@@ -41,5 +40,5 @@ def test_every_chapter_imports_glue_from_the_package_after_its_version_check() -
         text = "".join("".join(c["source"]) for c in cells)
         assert "myst_nb" not in text, path.name
         first = "".join(cells[0]["source"])
-        assert re.search(r"expect_version\([^)]*\)\n\s*\nfrom coursekit\.views\.glue import glue", first) or \
-            first.index("from coursekit.views.glue import glue") > first.index("expect_version"), path.name
+        assert "from coursekit.views.glue import glue" in first and "expect_version" in first, path.name
+        assert first.index("from coursekit.views.glue import glue") > first.index("expect_version"), path.name

@@ -162,6 +162,15 @@ def implied_integrator(r: TwinRun, gains: tuple[float, float, float] | None = No
 
 
 # ----------------------------------------------------------------------------- the windup experiment
+def recovery_time(t: np.ndarray, tilt: np.ndarray, fell: bool) -> float:
+    """The first time after which ``tilt`` (deg) stays within :data:`RECOVERED` of upright; NaN if the
+    run fell or ends outside it."""
+    outside = np.nonzero(np.abs(tilt) >= RECOVERED)[0]
+    if fell or (outside.size and outside[-1] == len(tilt) - 1):
+        return math.nan
+    return float(t[outside[-1] + 1]) if outside.size else 0.0
+
+
 @dataclass(frozen=True)
 class WindupRun:
     """One controller in :data:`WINDUP_CASE`: tilt (deg), integrator and command (speed units) per period."""
@@ -186,10 +195,7 @@ class WindupRun:
     @property
     def recovery_time(self) -> float:
         """The first time after which the tilt stays within :data:`RECOVERED` of upright (NaN if never)."""
-        outside = np.nonzero(np.abs(self.tilt) >= RECOVERED)[0]
-        if self.fell or (outside.size and outside[-1] == len(self.tilt) - 1):
-            return math.nan
-        return float(self.t[outside[-1] + 1]) if outside.size else 0.0
+        return recovery_time(self.t, self.tilt, self.fell)
 
 
 def case_options(engage_angle: float) -> Any:
@@ -240,10 +246,7 @@ class PlainRun:
     @property
     def recovery_time(self) -> float:
         """The first time after which the tilt stays within :data:`RECOVERED` of upright (NaN if never)."""
-        outside = np.nonzero(np.abs(self.tilt) >= RECOVERED)[0]
-        if self.fell or (outside.size and outside[-1] == len(self.tilt) - 1):
-            return math.nan
-        return float(self.t[outside[-1] + 1]) if outside.size else 0.0
+        return recovery_time(self.t, self.tilt, self.fell)
 
     def oscillation(self, last: float = 1.0) -> float:
         """Peak-to-peak tilt over the last ``last`` seconds, deg."""
