@@ -51,6 +51,18 @@ BOOK_ROOT = Path(__file__).resolve().parent
 TEST_RUN = os.environ.setdefault("COURSEKIT_TEST_RUN", uuid.uuid4().hex)
 
 
+def _log_figures() -> None:
+    """nbval's kernels (started by the workers, which inherit this environment) log every figure
+    they show into ``_build/figures/`` (:mod:`coursekit.views.figure_log`): the browser tests
+    check each figure on the pages against its record."""
+    from coursekit.views.figure_log import kernel_environment
+
+    os.environ.update(kernel_environment(BOOK_ROOT / "_build"))
+
+
+_log_figures()
+
+
 @dataclass
 class _NotebookRun:
     """What nbval produced for one notebook so far in this session."""

@@ -62,6 +62,8 @@ VIEWPORT = {"width": 1280, "height": 900}
 PHONE = {"width": 390, "height": 844}
 #: The smallest text a page may show, CSS px (issue 22).
 MIN_TEXT_PX = 9.0
+#: Where the kernels of the test run and of the book build log the figures they show.
+FIGURE_LOG = ROOT / "_build" / "figures"
 SCREENSHOT_SCALE = 0.75   # device pixels per CSS pixel: the layout is the same
 #: A deadline for each condition a page step waits for (loaded, typeset, images decoded): the
 #: step returns as soon as its condition holds, so this only bounds how long a broken page
@@ -547,8 +549,10 @@ def check_page(browser: Any, site: Site, rel: str, *, screenshot_dir: Path | Non
         if expect_url is None:  # a redirect's first document is gone once it navigates
             _weigh(responses, base, report)
             _check_layout(page, report, VIEWPORT["width"])
+            _check_figure_text(page, site, report, VIEWPORT["width"])
             page.set_viewport_size(PHONE)
             _check_layout(page, report, PHONE["width"])
+            _check_figure_text(page, site, report, PHONE["width"])
             if screenshot_dir is not None:
                 page.evaluate("() => window.scrollTo(0, 0)")
                 page.screenshot(path=str(screenshot_dir / screenshot_name(rel).replace(".png", "__phone.png")),
@@ -619,6 +623,32 @@ def _check_layout(page: Any, report: PageReport, width: int) -> None:
         report.add("layout", f"at {width} px text under {MIN_TEXT_PX:g} px: {small}")
     for target in found["targets"]:  # the explorer's controls, for a finger (and no zoom on a tap)
         report.add("layout", f"at {width} px an explorer control is too small to tap: {target}")
+
+
+_OUTPUT_IMAGES_JS = """() => [...document.querySelectorAll("article .cell_output img")].map(img => ({
+  src: img.currentSrc || img.src, alt: img.alt.slice(0, 50), shown: img.getBoundingClientRect().width,
+  natural: img.naturalWidth}))"""
+
+
+def _check_figure_text(page: Any, site: Site, report: PageReport, width: int) -> None:
+    """Each figure a notebook output shows, at the width it is shown at now: its smallest text (from
+    the record its kernel wrote, :mod:`coursekit.views.figure_log`) is at least :data:`MIN_TEXT_PX`.
+    Run after :func:`_check_layout`, which opens every dropdown."""
+    from coursekit.views.figure_log import read_record
+
+    for img in page.evaluate(_OUTPUT_IMAGES_JS):
+        rel, target = _target_file(site, urlsplit(img["src"]).path)
+        if not target.is_file() or not img["natural"]:
+            continue                                    # reported by _check_images
+        record = read_record(FIGURE_LOG, target.read_bytes())
+        if record is None:
+            report.add("figure", f"no kernel logged the figure {rel} (in {FIGURE_LOG}): its text cannot be checked")
+            continue
+        px = record.min_font_px * img["shown"] / img["natural"]
+        if img["shown"] and px < MIN_TEXT_PX:
+            report.add("figure", f"at {width} px the figure {rel} ({img['alt']!r}...) is shown {img['shown']:.0f} px wide "
+                                 f"({img['natural']} px natural): its text {record.min_font_text[:30]!r} "
+                                 f"is {px:.1f} CSS px, under {MIN_TEXT_PX:g}")
 
 
 def _fail_if_problems(reports: list[PageReport]) -> None:

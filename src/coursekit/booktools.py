@@ -353,6 +353,9 @@ def execute_documents(root: Path, documents: Iterable[str] | None = None, *, job
     """
     _prepare_environment()
     root = Path(root).resolve()
+    from coursekit.views.figure_log import kernel_environment
+
+    os.environ.update(kernel_environment(root / "_build"))   # each kernel logs the figures it shows
     config = load_config(root)
     docs = list(documents) if documents is not None else executable_documents(root, config)
     todo = [d for d in docs if force or not is_fresh(root, d)]
