@@ -12,6 +12,8 @@ NPM    ?= npm
 ASSETS := node_modules/.package-lock.json
 HOST   ?= 127.0.0.1
 PORT   ?= 8000
+LAB_PORT ?= 8888
+LAB_ARGS ?=
 JOBS   ?= auto
 export MPLBACKEND := Agg
 export PYDEVD_DISABLE_FILE_VALIDATION := 1
@@ -54,9 +56,13 @@ book: $(STAMP) $(ASSETS)
 test: $(STAMP) $(ASSETS)
 	$(PY) -m pytest -n $(JOBS) --dist loadfile
 
-## lab: JupyterLab on the notebooks, for instructors (widgets work live)
+## lab: JupyterLab on the notebooks, for instructors (widgets work live). It starts for any user,
+## root included (a container, a lab's shared image: Jupyter refuses root without --allow-root),
+## and prints the URL to open, with its token. LAB_PORT picks the port; LAB_ARGS adds options
+## (e.g. LAB_ARGS=--no-browser on a machine without a browser).
 lab: $(STAMP)
-	$(VENV)/bin/jupyter lab --notebook-dir=notebooks --ServerApp.ip=$(HOST)
+	$(VENV)/bin/jupyter lab --ServerApp.root_dir=notebooks --ServerApp.ip=$(HOST) \
+	  --ServerApp.port=$(LAB_PORT) $(if $(filter 0,$(shell id -u)),--allow-root) $(LAB_ARGS)
 
 ## serve: serve the built book on http://$(HOST):$(PORT)/
 serve: $(STAMP)
