@@ -83,6 +83,15 @@ def test_an_arrow_through_a_text_fails_and_one_beside_it_passes() -> None:
     assert kinds(fig) == ["text-arrow"]
 
 
+def test_a_text_between_a_filled_arrow_head_and_the_canvas_corner_is_clear() -> None:
+    """A filled head's path ends with a CLOSEPOLY whose stored vertex is (0, 0) in display
+    coordinates: it is not a segment to the canvas's lower-left corner."""
+    fig, ax = blank()
+    ax.add_patch(FancyArrowPatch((0.8, 0.8), (0.9, 0.9), arrowstyle="-|>", mutation_scale=15))
+    ax.text(0.45, 0.45, "on the diagonal", ha="center", va="center")
+    assert kinds(fig) == []
+
+
 def test_an_annotation_arrow_counts_from_its_text_and_through_another() -> None:
     """An annotation's extent is its text alone (matplotlib's includes the arrow), and its arrow,
     which starts beside its own text, still fails on another text it runs through."""

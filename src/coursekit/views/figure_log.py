@@ -233,9 +233,30 @@ def _clip(bbox: Any, artist: Any) -> Any | None:
     return inter if inter is not None and inter.width > 0 and inter.height > 0 else None
 
 
+def _closed(path: Any) -> Any:
+    """``path`` with each CLOSEPOLY's vertex set to its subpath's start. Matplotlib stores a dummy
+    (0, 0) there (an arrow head's path does, in display coordinates), which ``intersects_bbox``
+    would take for a segment to the canvas's corner."""
+    from matplotlib.path import Path as MPath
+
+    if path.codes is None or MPath.CLOSEPOLY not in path.codes:
+        return path
+    vertices, start = path.vertices.copy(), 0
+    for i, code in enumerate(path.codes):
+        if code == MPath.MOVETO:
+            start = i
+        elif code == MPath.CLOSEPOLY:
+            vertices[i] = vertices[start]
+    return MPath(vertices, path.codes)
+
+
 def _display_paths(artist: Any) -> list[tuple[Any, bool]]:
     """An artist's outline in display coordinates, as (path, connected) pairs: connected paths
     are tested segment by segment, the others point by point (markers, scatter)."""
+    return [(_closed(p), connected) for p, connected in _raw_display_paths(artist)]
+
+
+def _raw_display_paths(artist: Any) -> list[tuple[Any, bool]]:
     from matplotlib.collections import LineCollection, PathCollection
     from matplotlib.lines import Line2D
     from matplotlib.patches import FancyArrowPatch
@@ -384,7 +405,7 @@ def measure(fig: Any) -> FigureRecord:
             clipped = _clip(inner, box)
             if clipped is None:
                 continue
-            outline = box.get_transform().transform_path(box.get_path())
+            outline = _closed(box.get_transform().transform_path(box.get_path()))
             if outline.intersects_bbox(clipped, filled=False):
                 add("text-box", t, box)
         for arrow, owner in arrows:
