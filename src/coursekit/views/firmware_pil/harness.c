@@ -1,0 +1,210 @@
+/* harness.c - processor in the loop: the robot's firmware image (.elf) on simavr's ATmega32U4.
+ *
+ * Part of coursekit (coursekit.views.firmware_pil builds and drives it; edit both together).
+ * The harness runs the exact image that would be flashed, at 16 MHz, with
+ *   - an MPU-6050 on the TWI bus (address 0x68): a register file with auto-increment, WHO_AM_I,
+ *     PWR_MGMT_1's reset and sleep bits, and a start-up delay after wake-up during which the
+ *     sensor registers read 0; its 14 sensor bytes (ACCEL_XOUT_H .. GYRO_ZOUT_L) are set by the
+ *     driver;
+ *   - the STEP, DIR and ENABLE pins of the two A4988 drivers: every rising edge of a STEP pin is
+ *     counted with the levels its DIR and ENABLE pins have at that instant.
+ * It speaks a line protocol on stdin/stdout with the Python driver:
+ *   tick MAX     run until the firmware starts the next burst read of the sensor registers (the
+ *                instant the driver must answer for) or MAX cycles have passed; prints one line
+ *                "tick <reason> <cycle> <pulses...> <pins...> <counters...>" (see report()).
+ *   imu v0 .. v6 the seven 16-bit sensor words (ax ay az temp gx gy gz) the next reads return.
+ *   regs         prints the register file (128 bytes, hex) as written by the firmware.
+ *   quit
+ * Options: harness ELF [--startup-cycles N] [--absent] [--mcu NAME] [--frequency HZ]
+ */
+#include <stdint.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include <simavr/avr_ioport.h>
+#include <simavr/avr_twi.h>
+#include <simavr/sim_avr.h>
+#include <simavr/sim_elf.h>
+
+#define MPU_ADDRESS 0x68
+#define REG_SENSORS 0x3B
+#define N_SENSOR_BYTES 14
+#define REG_PWR_MGMT_1 0x6B
+#define REG_WHO_AM_I 0x75
+
+typedef struct { char port; int bit; } pin_t;
+/* The course's board file (views/firmware_templates): motor 1 STEP PC6, DIR PD4, ENABLE PD7;
+ * motor 2 STEP PB4, DIR PE6, ENABLE PB5; LED PB6. */
+static const pin_t STEP[2] = {{'C', 6}, {'B', 4}}, DIR[2] = {{'D', 4}, {'E', 6}}, ENABLE[2] = {{'D', 7}, {'B', 5}};
+static const pin_t LED = {'B', 6};
+
+static avr_t *avr;
+static avr_irq_t *mpu_irq;
+static uint8_t regs[128];
+static uint8_t sensors[N_SENSOR_BYTES];
+static int absent = 0, selected = 0, written = 0, reading_burst = 0, burst_bytes = 0;
+static uint8_t pointer = 0;
+static int awake = 0;
+static uint64_t wake_cycle = 0, startup_cycles = 0;
+static volatile int sample_started = 0;
+/* counters since the last report, and totals */
+static long pulses[2][2][2];          /* [motor][dir level][enable level] */
+static int dir_level[2], enable_level[2], led_level;
+static long bursts = 0, whoami_reads = 0, register_writes = 0, naks = 0;
+
+static void reset_registers(void) {
+    memset(regs, 0, sizeof regs);
+    regs[REG_PWR_MGMT_1] = 0x40;      /* SLEEP after power-up and after a device reset */
+    regs[REG_WHO_AM_I] = MPU_ADDRESS;
+    awake = 0;
+}
+
+static uint8_t read_register(uint8_t reg) {
+    if (reg >= REG_SENSORS && reg < REG_SENSORS + N_SENSOR_BYTES) {
+        if (!awake || avr->cycle - wake_cycle < startup_cycles) return 0;
+        return sensors[reg - REG_SENSORS];
+    }
+    if (reg == REG_WHO_AM_I) whoami_reads++;
+    return regs[reg & 127];
+}
+
+static void write_register(uint8_t reg, uint8_t value) {
+    register_writes++;
+    if (reg == REG_PWR_MGMT_1) {
+        if (value & 0x80) { reset_registers(); return; }       /* DEVICE_RESET: back to sleep */
+        if (!(value & 0x40) && !awake) { awake = 1; wake_cycle = avr->cycle; }
+        if (value & 0x40) awake = 0;
+    }
+    regs[reg & 127] = value;
+}
+
+static void twi_hook(avr_irq_t *irq, uint32_t value, void *param) {
+    (void)irq; (void)param;
+    avr_twi_msg_irq_t v;
+    v.u.v = value;
+    if (v.u.twi.msg & TWI_COND_STOP) {
+        if (reading_burst && burst_bytes >= N_SENSOR_BYTES) bursts++;
+        selected = 0; reading_burst = 0;
+    }
+    if (v.u.twi.msg & TWI_COND_START) {
+        selected = 0; written = 0;
+        if (!absent && (v.u.twi.addr >> 1) == MPU_ADDRESS) {
+            selected = v.u.twi.addr;
+            avr_raise_irq(mpu_irq + TWI_IRQ_INPUT, avr_twi_irq_msg(TWI_COND_ACK, selected, 1));
+            if ((v.u.twi.addr & 1) && pointer == REG_SENSORS) {   /* a read from ACCEL_XOUT_H: a sample */
+                reading_burst = 1; burst_bytes = 0; sample_started = 1;
+            }
+        } else if ((v.u.twi.addr >> 1) == MPU_ADDRESS) {
+            naks++;
+        }
+    }
+    if (!selected) return;
+    if (v.u.twi.msg & TWI_COND_WRITE) {
+        avr_raise_irq(mpu_irq + TWI_IRQ_INPUT, avr_twi_irq_msg(TWI_COND_ACK, selected, 1));
+        if (written == 0) pointer = v.u.twi.data & 127;
+        else write_register(pointer, v.u.twi.data), pointer = (pointer + 1) & 127;
+        written++;
+    }
+    if (v.u.twi.msg & TWI_COND_READ) {
+        uint8_t data = read_register(pointer);
+        pointer = (pointer + 1) & 127;
+        if (reading_burst) burst_bytes++;
+        avr_raise_irq(mpu_irq + TWI_IRQ_INPUT, avr_twi_irq_msg(TWI_COND_READ, selected, data));
+    }
+}
+
+static void step_hook(avr_irq_t *irq, uint32_t value, void *param) {
+    (void)irq;
+    const long motor = (long)param;
+    static int last[2];
+    if (value && !last[motor]) pulses[motor][dir_level[motor] ? 1 : 0][enable_level[motor] ? 1 : 0]++;
+    last[motor] = value ? 1 : 0;
+}
+static void dir_hook(avr_irq_t *irq, uint32_t value, void *param) { (void)irq; dir_level[(long)param] = value ? 1 : 0; }
+static void enable_hook(avr_irq_t *irq, uint32_t value, void *param) { (void)irq; enable_level[(long)param] = value ? 1 : 0; }
+static void led_hook(avr_irq_t *irq, uint32_t value, void *param) { (void)irq; (void)param; led_level = value ? 1 : 0; }
+
+static avr_irq_t *pin_irq(pin_t p) { return avr_io_getirq(avr, AVR_IOCTL_IOPORT_GETIRQ(p.port), p.bit); }
+
+static void report(const char *reason) {
+    /* tick REASON CYCLE  m1:dirlow-enabled m1:dirlow-disabled m1:dirhigh-enabled m1:dirhigh-disabled
+     *                    m2:(the same four)  dir1 dir2 en1 en2 led  bursts whoami writes naks awake */
+    printf("tick %s %llu", reason, (unsigned long long)avr->cycle);
+    for (int m = 0; m < 2; m++)
+        for (int d = 0; d < 2; d++)
+            for (int e = 0; e < 2; e++) printf(" %ld", pulses[m][d][e]);
+    printf(" %d %d %d %d %d %ld %ld %ld %ld %d\n", dir_level[0], dir_level[1], enable_level[0], enable_level[1],
+           led_level, bursts, whoami_reads, register_writes, naks, awake);
+    fflush(stdout);
+    memset(pulses, 0, sizeof pulses);
+}
+
+int main(int argc, char **argv) {
+    const char *mcu = "atmega32u4";
+    uint32_t frequency = 16000000;
+    if (argc < 2) { fprintf(stderr, "usage: harness FIRMWARE.elf [options]\n"); return 2; }
+    for (int i = 2; i < argc; i++) {
+        if (!strcmp(argv[i], "--startup-cycles") && i + 1 < argc) startup_cycles = strtoull(argv[++i], NULL, 10);
+        else if (!strcmp(argv[i], "--absent")) absent = 1;
+        else if (!strcmp(argv[i], "--mcu") && i + 1 < argc) mcu = argv[++i];
+        else if (!strcmp(argv[i], "--frequency") && i + 1 < argc) frequency = (uint32_t)strtoul(argv[++i], NULL, 10);
+        else { fprintf(stderr, "harness: unknown option %s\n", argv[i]); return 2; }
+    }
+    elf_firmware_t firmware;
+    memset(&firmware, 0, sizeof firmware);
+    if (elf_read_firmware(argv[1], &firmware)) { fprintf(stderr, "harness: cannot read %s\n", argv[1]); return 2; }
+    avr = avr_make_mcu_by_name(mcu);
+    if (!avr) { fprintf(stderr, "harness: simavr has no core %s\n", mcu); return 2; }
+    avr_init(avr);
+    firmware.frequency = frequency;
+    avr_load_firmware(avr, &firmware);
+    avr->frequency = frequency;
+    avr->log = 0;
+
+    static const char *names[2] = {"8>mpu6050.out", "32<mpu6050.in"};
+    mpu_irq = avr_alloc_irq(&avr->irq_pool, 0, 2, names);
+    avr_irq_register_notify(mpu_irq + TWI_IRQ_OUTPUT, twi_hook, NULL);
+    avr_connect_irq(mpu_irq + TWI_IRQ_INPUT, avr_io_getirq(avr, AVR_IOCTL_TWI_GETIRQ(0), TWI_IRQ_INPUT));
+    avr_connect_irq(avr_io_getirq(avr, AVR_IOCTL_TWI_GETIRQ(0), TWI_IRQ_OUTPUT), mpu_irq + TWI_IRQ_OUTPUT);
+    for (long m = 0; m < 2; m++) {
+        avr_irq_register_notify(pin_irq(STEP[m]), step_hook, (void *)m);
+        avr_irq_register_notify(pin_irq(DIR[m]), dir_hook, (void *)m);
+        avr_irq_register_notify(pin_irq(ENABLE[m]), enable_hook, (void *)m);
+    }
+    avr_irq_register_notify(pin_irq(LED), led_hook, NULL);
+    reset_registers();
+    printf("ready %s %u\n", mcu, frequency);
+    fflush(stdout);
+
+    char line[512];
+    int state = cpu_Running;
+    while (fgets(line, sizeof line, stdin)) {
+        if (!strncmp(line, "tick", 4)) {
+            const uint64_t limit = avr->cycle + strtoull(line + 4, NULL, 10);
+            sample_started = 0;
+            while (!sample_started && avr->cycle < limit && state != cpu_Done && state != cpu_Crashed)
+                state = avr_run(avr);
+            report(sample_started ? "sample" : state == cpu_Crashed ? "crashed" : state == cpu_Done ? "done" : "timeout");
+        } else if (!strncmp(line, "imu", 3)) {
+            int v[7];
+            if (sscanf(line + 3, "%d %d %d %d %d %d %d", &v[0], &v[1], &v[2], &v[3], &v[4], &v[5], &v[6]) != 7) {
+                printf("error imu needs 7 words\n"); fflush(stdout); continue;
+            }
+            for (int i = 0; i < 7; i++) {
+                sensors[2 * i] = (uint8_t)(((uint16_t)(int16_t)v[i]) >> 8);
+                sensors[2 * i + 1] = (uint8_t)((uint16_t)(int16_t)v[i] & 0xFF);
+            }
+            printf("ok\n"); fflush(stdout);
+        } else if (!strncmp(line, "regs", 4)) {
+            printf("regs");
+            for (int i = 0; i < 128; i++) printf(" %02x", regs[i]);
+            printf("\n"); fflush(stdout);
+        } else if (!strncmp(line, "quit", 4)) {
+            break;
+        } else {
+            printf("error unknown command\n"); fflush(stdout);
+        }
+    }
+    return 0;
+}

@@ -1,0 +1,202 @@
+"""Processor in the loop (:mod:`coursekit.views.firmware_pil`, issue 23 items 1 and 2): the exact
+firmware image of the recommended design runs on simavr's ATmega32U4 against the twin's body, balances
+from 5 degrees and follows the Python twin; and every board-code mutant (a motor's DIR polarity,
+swapped, mis-read or mis-scaled sensor bytes, a wrong axis, a wrong timer prescaler or compare value,
+the law's sign, a missed engage check) fails the same check.
+
+Needs simavr and libsimavr-dev (Debian) besides the AVR toolchain: skipped without them, except under
+CI, where ``.ci/run`` installs them and a missing one fails.
+"""
+
+from __future__ import annotations
+
+import os
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from coursekit.sim.twin import Hardware, Scenario
+from coursekit.sim.twin import run as twin_run
+from coursekit.studies import balancing as bl
+from coursekit.views import firmware_build as fb
+from coursekit.views import firmware_pil as pil
+from coursekit.views.firmware_source import render_firmware
+
+_IN_CI = bool(os.environ.get("CI"))
+_MISSING = pil.simavr_missing() or fb.toolchain_missing()
+pytestmark = pytest.mark.skipif(_MISSING is not None and not _IN_CI, reason=f"PIL: {_MISSING}")
+
+HARDWARE = Hardware(microstep=bl.RECOMMENDED[1])
+#: The release the issue asks for: 5 degrees, held still until setup() reads the sensor.
+RELEASE = Scenario(3.0, 5.0)
+#: A mutant's run: long enough for every wrong image to show (the slowest, a timer compare value
+#: that turns the robot, turns it past 2 degrees within 1.5 s).
+SHORT = Scenario(2.0, 5.0)
+#: Held at 20 degrees, beyond the engage angle (10) and inside the stop angle (40).
+LEANING = Scenario(1.0, 20.0)
+
+
+@pytest.fixture(scope="module")
+def work(tmp_path_factory: pytest.TempPathFactory) -> Path:
+    return tmp_path_factory.mktemp("pil")
+
+
+@pytest.fixture(scope="module")
+def exe(work: Path) -> Path:
+    return pil.build_harness(work / "harness")
+
+
+@pytest.fixture(scope="module")
+def design():
+    law, options = bl.recommended()
+    return law, options, render_firmware(law, options)
+
+
+@pytest.fixture(scope="module")
+def image(design, work: Path) -> Path:
+    report = fb.build_for_board(design[2], work / "recommended", cache_dir=work / "objects")
+    assert report.ok, report.log
+    return report.elf
+
+
+@pytest.fixture(scope="module")
+def twin(design):
+    law, options, _ = design
+    return twin_run(RELEASE, HARDWARE, options, law=law)
+
+
+@pytest.fixture(scope="module")
+def released(image: Path, exe: Path) -> pil.PilRun:
+    return pil.run(image, RELEASE, HARDWARE, exe=exe)
+
+
+def test_the_image_boots_and_configures_the_sensor(released: pil.PilRun) -> None:
+    regs = released.registers
+    assert regs[0x6B] == 0x01, "PWR_MGMT_1: awake, clocked from the X gyro"
+    assert regs[0x1B] == 0x00 and regs[0x1C] == 0x00, "±250 deg/s and ±2 g, the scales control.cpp divides by"
+    assert regs[0x1A] == 5, "CONFIG: DLPF_CFG 5 (10 Hz), the twin's IMU model"
+    assert pil.full_scale_divisors(regs) == (1, 1)
+    # setup()'s read after the 100 ms reset delay, then one read per loop period
+    assert 0.1 < released.setup_cycle / pil.CLOCK_HZ < 0.11
+    period = np.median(released.period)
+    assert period == pytest.approx(HARDWARE.loop_period * pil.CLOCK_HZ, rel=0.005)
+    assert np.all(released.ignored == 0) and released.samples[-1].naks == 0
+
+
+def test_the_recommended_image_balances_from_5_degrees_and_follows_the_twin(released: pil.PilRun, twin) -> None:
+    c = pil.compare(released, twin)
+    print(f"\nPIL against the twin over {c.ticks} ticks: worst {c.worst_deg:.3f} deg, rms {c.rms_deg:.4f} deg; "
+          f"heading at the end {released.heading[-1]:.3f} deg")
+    assert c.ok, c.problems
+    assert twin.upright and released.upright
+    assert released.balancing[5:].all() and abs(released.tilt[-1]) < 0.5
+    assert c.worst_deg < pil.TILT_TOLERANCE_DEG / 2         # room to spare: a mutant differs by degrees
+
+
+def test_the_image_does_not_engage_beyond_the_engage_angle(image: Path, exe: Path) -> None:
+    r = pil.run(image, LEANING, HARDWARE, exe=exe)
+    assert not r.balancing.any() and not r.enabled.any()
+    assert float(np.max(np.abs(r.wheel))) == 0.0
+    assert r.fell                                             # nothing holds it: it falls over
+
+
+@dataclass(frozen=True)
+class Mutant:
+    file: str            # "ino" (the board file) or a file name of the sketch
+    old: str
+    new: str
+    scenario: Scenario = SHORT
+
+
+MUTANTS = {
+    "motor 1 DIR polarity": Mutant("ino", "if (dir > 0) CK_LOW(CK_DIR1_PORT, CK_DIR1_BIT);",
+                                   "if (dir > 0) CK_HIGH(CK_DIR1_PORT, CK_DIR1_BIT);"),
+    "motor 2 DIR polarity": Mutant("ino", "if (dir > 0) CK_HIGH(CK_DIR2_PORT, CK_DIR2_BIT);",
+                                   "if (dir > 0) CK_LOW(CK_DIR2_PORT, CK_DIR2_BIT);"),
+    "gx from the gyro-Y bytes": Mutant("ino", "*gx = (int16_t)((b[8] << 8) | b[9]);",
+                                       "*gx = (int16_t)((b[10] << 8) | b[11]);"),
+    "gx's bytes swapped": Mutant("ino", "*gx = (int16_t)((b[8] << 8) | b[9]);", "*gx = (int16_t)((b[9] << 8) | b[8]);"),
+    "ay and az swapped": Mutant("ino", "*ay = (int16_t)((b[2] << 8) | b[3]);\n    *az = (int16_t)((b[4] << 8) | b[5]);",
+                                "*ay = (int16_t)((b[4] << 8) | b[5]);\n    *az = (int16_t)((b[2] << 8) | b[3]);"),
+    "ay from the X axis": Mutant("ino", "*ay = (int16_t)((b[2] << 8) | b[3]);", "*ay = (int16_t)((b[0] << 8) | b[1]);"),
+    "gyro at ±500 deg/s": Mutant("ino", "ck_mpu_write(CK_MPU_GYRO_CONFIG, CK_MPU_GYRO_FS_SEL);",
+                                 "ck_mpu_write(CK_MPU_GYRO_CONFIG, (1 << 3));"),
+    "timer 1 prescaler 64": Mutant("ino", "TCCR1B = (1 << WGM12) | CK_TIMER1_CLOCK_SELECT;",
+                                   "TCCR1B = (1 << WGM12) | (1 << CS11) | (1 << CS10);"),
+    "timer 3 compare value halved": Mutant("ino", "OCR3A = ck_ocr[1];", "OCR3A = ck_ocr[1] / 2;"),
+    "the law's sign": Mutant("control.cpp", "ck_control_output = ck_law_update(dt);",
+                             "ck_control_output = -ck_law_update(dt);"),
+    "no engage check": Mutant("control.cpp", "fabs(ck_current_angle) < CK_ENGAGE_ANGLE && ", "", LEANING),
+}
+
+
+def _mutate(files: dict[str, str], sketch: str, m: Mutant) -> dict[str, str]:
+    name = f"{sketch}.ino" if m.file == "ino" else m.file
+    assert files[name].count(m.old) == 1, f"the mutant's text is not (once) in {name}: {m.old!r}"
+    return {**files, name: files[name].replace(m.old, m.new)}
+
+
+def _judge(r: pil.PilRun, twin_of_scenario, scenario: Scenario) -> tuple[str, ...]:
+    """The check a correct image passes: it follows the twin from a release, and from a lean beyond
+    the engage angle it neither lights its LED nor enables a driver."""
+    if scenario is LEANING:
+        problems = []
+        if r.balancing.any():
+            problems.append("engaged at 20 degrees")
+        if r.enabled.any():
+            problems.append("enabled a driver at 20 degrees")
+        return tuple(problems)
+    return pil.compare(r, twin_of_scenario).problems
+
+
+@pytest.mark.parametrize("name", sorted(MUTANTS))
+def test_a_board_code_mutant_fails_the_pil_check(name: str, design, work: Path, exe: Path) -> None:
+    law, options, source = design
+    m = MUTANTS[name]
+    files = _mutate(dict(source.files), source.sketch, m)
+    report = fb.build_for_board(files, work / "mutants" / name.replace(" ", "_"), cache_dir=work / "objects")
+    assert report.ok and report.fits, report.log             # it builds and fits: only the PIL can tell
+    r = pil.run(report.elf, m.scenario, HARDWARE, exe=exe)
+    problems = _judge(r, twin_run(m.scenario, HARDWARE, options, law=law), m.scenario)
+    print(f"\n{name}: {problems[:2]}")
+    assert problems, f"the mutant '{name}' passed the PIL check"
+
+
+def test_the_unmutated_image_passes_the_mutants_checks(design, image: Path, exe: Path) -> None:
+    """The check of the mutants, on the real image, from both scenarios: it passes."""
+    law, options, _ = design
+    for scenario in (SHORT, LEANING):
+        r = pil.run(image, scenario, HARDWARE, exe=exe)
+        assert _judge(r, twin_run(scenario, HARDWARE, options, law=law), scenario) == ()
+
+
+def test_the_driver_refuses_bad_input(image: Path, exe: Path, tmp_path: Path) -> None:
+    with pytest.raises(ValueError, match="elf"):
+        pil.Harness(tmp_path / "none.elf", exe)
+    with pytest.raises(ValueError, match="startup_cycles"):
+        pil.Harness(image, exe, startup_cycles=-1)
+    with pil.Harness(image, exe) as h:
+        with pytest.raises(ValueError, match="words"):
+            h.set_imu((0, 0, 40000, 0, 0, 0, 0))
+        with pytest.raises(ValueError, match="max_cycles"):
+            h.tick(0)
+        s = h.tick(pil.CLOCK_HZ)
+        assert s.reason == "sample" and s.register_writes >= 11
+    with pytest.raises(RuntimeError, match="answered"):
+        pil.Sample.parse("tick sample 1 2 3")
+    with pytest.raises(ValueError, match="registers"):
+        pil.full_scale_divisors(b"\x00" * 4)
+    with pytest.raises(ValueError, match="scenario"):
+        pil.run(image, "5 degrees", HARDWARE, exe=exe)
+    with pytest.raises(ValueError, match="tolerance_deg"):
+        pil.compare(pil.run(image, Scenario(0.05, 1.0), HARDWARE, exe=exe), None, tolerance_deg=0)
+
+
+def test_a_sample_counts_only_the_pulses_of_an_enabled_driver() -> None:
+    # motor 1: 5 pulses DIR low enabled, 2 DIR low disabled, 1 DIR high enabled; motor 2: 3 DIR high enabled
+    s = pil.Sample.parse("tick sample 100 5 2 1 0 0 0 3 0 0 1 0 0 1 4 0 12 0 1")
+    assert s.wheel_pulses(0) == 5 - 1 and s.ignored_pulses(0) == 2
+    assert s.wheel_pulses(1) == 3 and s.ignored_pulses(1) == 0
+    assert s.led == 1 and s.bursts == 4 and s.sensor_awake
