@@ -107,3 +107,18 @@ def test_text_scan_can_fail() -> None:
     ax.annotate("", xy=(0.0, 1.0), xytext=(0.0, 0.0)).set_gid("weight")
     assert _arrows(fig)["weight"][1] > 0 and "$m g$" not in " ".join(_texts(fig))
     plt.close(fig)
+
+
+@pytest.mark.parametrize("draw", [propeller_sketch, free_body_diagram], ids=["propeller_sketch", "free_body_diagram"])
+def test_each_drawing_reads_on_a_phone_without_collisions(draw) -> None:
+    """As chapter 11 draws them: every text at 9 CSS px or more on a phone, and no text crossed
+    by an arrow, a line or an outline (coursekit.views.figure_log)."""
+    from coursekit.views.figure_log import figure_problems, measure
+
+    fig = draw()
+    try:
+        record = measure(fig)
+        assert figure_problems(record) == []
+        assert record.natural_px[0] <= 100 * 5.0   # one column: no wider than style.WIDTH_IN's crop
+    finally:
+        plt.close(fig)

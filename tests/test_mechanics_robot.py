@@ -177,3 +177,38 @@ def test_small_angle_sketch_refuses_bad_angles():
         mr.small_angle_sketch(tilt_deg=0.0)
     with pytest.raises(ValueError, match="source_range_deg"):
         mr.small_angle_sketch(source_range_deg=95.0)
+
+
+@pytest.mark.parametrize("draw", [mr.robot_sketch, mr.wheel_fbd, mr.chassis_fbd, mr.small_angle_sketch],
+                         ids=["robot_sketch", "wheel_fbd", "chassis_fbd", "small_angle_sketch"])
+def test_each_drawing_reads_on_a_phone_without_collisions(draw):
+    """As the chapters draw them (Table 3's robot): every text at 9 CSS px or more on a phone,
+    no text crossed by an arrow, a line or an outline (coursekit.views.figure_log)."""
+    from coursekit.views.figure_log import figure_problems, measure
+
+    fig = draw(TwoWheeledPendulumParams())
+    try:
+        record = measure(fig)
+        assert figure_problems(record) == []
+        assert record.natural_px[0] <= 100 * 5.0   # one column: no wider than style.WIDTH_IN's crop
+    finally:
+        plt.close(fig)
+
+
+def test_the_filled_head_is_matplotlibs_with_its_closing_vertex_on_the_head():
+    """FilledHead draws "-|>", but its head's CLOSEPOLY vertex is the head's first point, not
+    the (0, 0) that a path test would read as a segment to the canvas's corner."""
+    from matplotlib.patches import ArrowStyle
+    from matplotlib.path import Path
+
+    line = Path([(100.0, 100.0), (200.0, 100.0)])
+    ours, fills = mr.FilledHead()(line, 14.0, 2.0)
+    theirs, their_fills = ArrowStyle("-|>")(line, 14.0, 2.0)
+    assert fills == their_fills
+    for a, b in zip(ours, theirs, strict=True):
+        codes = None if a.codes is None else list(a.codes)
+        assert codes == (None if b.codes is None else list(b.codes))
+        n = len(a.vertices) - (1 if codes and codes[-1] == Path.CLOSEPOLY else 0)
+        assert a.vertices[:n].tolist() == b.vertices[:n].tolist()
+    head = ours[-1]
+    assert head.codes[-1] == Path.CLOSEPOLY and head.vertices[-1].tolist() == head.vertices[0].tolist()

@@ -18,6 +18,7 @@ import math
 from typing import Any
 
 from coursekit.validators import real
+from coursekit.views.figures.style import WIDTH_IN
 
 __all__ = ["arm_geometry", "free_body_diagram", "propeller_sketch"]
 
@@ -46,9 +47,16 @@ def arm_geometry(angle_deg: float = DRAW_ANGLE_DEG, length: float = 1.0) -> dict
             "thrust": (math.cos(a), math.sin(a))}
 
 
+def _head() -> Any:
+    """The filled arrow head of the robot's drawings (:class:`~coursekit.views.figures.mechanics_robot.FilledHead`)."""
+    from coursekit.views.figures.mechanics_robot import FilledHead
+
+    return FilledHead()
+
+
 def _arrow(ax: Any, tail: tuple[float, float], head: tuple[float, float], gid: str, color: str,
            lw: float = 2.2) -> Any:
-    ann = ax.annotate("", xy=head, xytext=tail, arrowprops={"arrowstyle": "-|>", "color": color, "lw": lw,
+    ann = ax.annotate("", xy=head, xytext=tail, arrowprops={"arrowstyle": _head(), "color": color, "lw": lw,
                                                              "mutation_scale": 18, "shrinkA": 0, "shrinkB": 0})
     ann.set_gid(gid)
     return ann
@@ -84,7 +92,8 @@ def _angle_arc(ax: Any, angle_deg: float, radius: float = 0.42) -> None:
     ax.plot([0.0, 0.0], [0.0, -1.15], color="0.4", lw=1, ls="--", gid="vertical")
     ax.add_patch(Arc((0.0, 0.0), 2 * radius, 2 * radius, theta1=-90.0, theta2=-90.0 + angle_deg, color="k", lw=1.2))
     mid = math.radians(-90.0 + angle_deg / 2)
-    _label(ax, (1.15 * radius * math.cos(mid), 1.15 * radius * math.sin(mid) - 0.05), r"$\theta$", "theta")
+    _label(ax, (1.28 * radius * math.cos(mid), 1.28 * radius * math.sin(mid)), r"$\theta$", "theta",
+           ha="center", va="center")
 
 
 def propeller_sketch(angle_deg: float = DRAW_ANGLE_DEG) -> Any:
@@ -92,7 +101,7 @@ def propeller_sketch(angle_deg: float = DRAW_ANGLE_DEG) -> Any:
     motor and propeller (mass $m$ with the arm) at the tip, and the thrust that lifts it."""
     plt = _plt()
     g = arm_geometry(angle_deg)
-    fig, ax = plt.subplots(figsize=(5.2, 4.2), layout="constrained")
+    fig, ax = plt.subplots(figsize=(WIDTH_IN, 4.2), layout="constrained")
     _pivot_and_arm(ax, g)
     _angle_arc(ax, angle_deg)
     (x, y), (ax_, ay_), (tx, ty) = g["tip"], g["along"], g["thrust"]
@@ -106,7 +115,7 @@ def propeller_sketch(angle_deg: float = DRAW_ANGLE_DEG) -> Any:
     ax.annotate("", xy=(x + off[0], y + off[1]), xytext=off,
                 arrowprops={"arrowstyle": "<->", "color": "0.3", "lw": 1}).set_gid("length")
     _label(ax, (0.68 * x - 0.24 * tx, 0.68 * y - 0.24 * ty), "$L$", "L")
-    _label(ax, (x + 0.1, y - 0.15), "$m$ (arm + motor)", "m", fontsize=11)
+    _label(ax, (x + 0.14, y - 0.15), "$m$ (arm + motor)", "m", fontsize=11)
     _label(ax, (0.06, 0.15), "pivot", "pivot", fontsize=11)
     ax.set_title("The propeller pendulum", fontsize=12)
     _frame(ax)
@@ -126,7 +135,7 @@ def free_body_diagram(angle_deg: float = DRAW_ANGLE_DEG) -> Any:
     from matplotlib.patches import FancyArrowPatch
 
     g = arm_geometry(angle_deg)
-    fig, ax = plt.subplots(figsize=(5.6, 4.4), layout="constrained")
+    fig, ax = plt.subplots(figsize=(WIDTH_IN, 4.4), layout="constrained")
     (x, y), (tx, ty) = g["tip"], g["thrust"]
     ax.plot([0.0, x], [0.0, y], color="0.15", lw=5, solid_capstyle="round", gid="arm")
     ax.plot([0.0], [0.0], "o", color="k", ms=7)
@@ -142,11 +151,11 @@ def free_body_diagram(angle_deg: float = DRAW_ANGLE_DEG) -> Any:
     _label(ax, (-0.62, 0.06), "$R$ (pivot)", "reaction-label", color="0.35", fontsize=11)
     # friction torque at the pivot: clockwise, against theta' > 0 (counter-clockwise)
     # drawn from left to right over the top of the pivot: a clockwise turn
-    ax.add_patch(FancyArrowPatch((-0.17, 0.12), (0.17, 0.12), connectionstyle="arc3,rad=-0.6", arrowstyle="-|>",
+    ax.add_patch(FancyArrowPatch((-0.17, 0.12), (0.17, 0.12), connectionstyle="arc3,rad=-0.6", arrowstyle=_head(),
                                  mutation_scale=14, color="C4", lw=1.6, gid="friction"))
     _label(ax, (0.2, 0.2), r"$\tau = -c\,\dot\theta$", "friction-label", color="C4", fontsize=12)
     # the sign convention: positive theta is counter-clockwise
-    conv = FancyArrowPatch((1.2, -0.25), (1.2, 0.1), connectionstyle="arc3,rad=0.5", arrowstyle="-|>",
+    conv = FancyArrowPatch((1.2, -0.25), (1.2, 0.1), connectionstyle="arc3,rad=0.5", arrowstyle=_head(),
                            mutation_scale=12, color="k", lw=1.0, gid="positive-theta")
     ax.add_patch(conv)
     _label(ax, (0.72, -0.12), r"$+\theta,\ +M$", "convention", fontsize=11)
