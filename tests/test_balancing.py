@@ -277,3 +277,47 @@ def test_the_nyquist_figure_titles_carry_the_count() -> None:
     fig = nyquist_count_figure({d: (bl.reduced_loop(d), bl.nyquist_count(d)) for d in ("root-locus redesign", "thesis PID")})
     titles = [ax.get_title() for ax in fig.axes]
     assert "P = 1, N = -1, Z = N + P = 0" in titles[0] and "Z = N + P = 1" in titles[1]
+
+
+# ----------------------------------------------------------------------------- figures on a phone (issue 22)
+def _problems(fig) -> list[str]:
+    import matplotlib.pyplot as plt
+
+    from coursekit.views.figure_log import figure_problems, measure
+
+    out = figure_problems(measure(fig))
+    plt.close(fig)
+    return out
+
+
+def test_the_redesign_figure_is_legible_and_clear() -> None:
+    import matplotlib
+
+    matplotlib.use("Agg")
+    from coursekit.sources import cintra2021 as src
+    from coursekit.views.figures.balancing import redesign_figure
+
+    design, check = bl.rootlocus_design()
+    fig = redesign_figure(design, check, bl.plant(), src.SECTION_5_3_OVERSHOOT.value, src.SECTION_5_3_SETTLING_TIME.value)
+    assert _problems(fig) == []
+
+
+def test_the_nyquist_count_figure_is_legible_and_clear() -> None:
+    import matplotlib
+
+    matplotlib.use("Agg")
+    from coursekit.views.figures.balancing import nyquist_count_figure
+
+    fig = nyquist_count_figure({d: (bl.reduced_loop(d), bl.nyquist_count(d)) for d in ("root-locus redesign", "thesis PID")})
+    assert _problems(fig) == []
+
+
+def test_the_frequency_figure_is_legible_and_clear() -> None:
+    import matplotlib
+
+    matplotlib.use("Agg")
+    from coursekit.views.figures.balancing import frequency_figure
+
+    fig = frequency_figure({n: bl.loop_at_input(n) for n in ("root-locus redesign", "firmware gains", "LQR")})
+    assert len(fig.axes) == 3
+    assert _problems(fig) == []

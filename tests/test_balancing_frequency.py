@@ -191,3 +191,15 @@ def test_figures_draw() -> None:
     texts = [t.get_text() for t in fig.axes[0].texts]
     assert any(t.startswith("LQR:") for t in texts) and any("2 p" in t for t in texts)
     plt.close(fig)
+
+
+def test_the_sensitivity_and_window_figures_are_legible_and_clear() -> None:
+    from coursekit.views.figure_log import figure_problems, measure
+    from coursekit.views.figures.balancing import crossover_window_figure, sensitivity_figure
+
+    fig = sensitivity_figure({d: (bf.sensitivities(d), bf.sensitivities(d, True)) for d in bf.DESIGNS})
+    assert figure_problems(measure(fig)) == []
+    plt.close(fig)
+    fig = crossover_window_figure(bf.crossover_window(), bf.crossovers())
+    assert figure_problems(measure(fig)) == []
+    plt.close(fig)

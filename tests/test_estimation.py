@@ -128,3 +128,22 @@ def test_closed_loop_noise_orders() -> None:
 def test_formulas_agree() -> None:
     for name in ("complementary_split", "complementary_alpha", "kalman_tau", "tilt_loop_constant_term"):
         assert formulas.agrees(name), name
+
+
+def test_the_figures_are_legible_and_clear_on_a_phone() -> None:
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    from coursekit.views.figure_log import figure_problems, measure
+    from coursekit.views.figures import estimation as fig_es
+
+    T = es.SAMPLE_TIME
+    tau_fw = es.tau_from_alpha(es.firmware_alpha(T), T)
+    figs = {"filter_sketch": fig_es.filter_sketch(),
+            "split_figure": fig_es.split_figure({"firmware": tau_fw, "Kalman": es.kalman_tilt(period=T).tau}),
+            "loop_figure": fig_es.loop_figure([es.loop_trace(name, seed=0) for name in es.ESTIMATORS])}
+    for name, fig in figs.items():
+        assert figure_problems(measure(fig)) == [], name
+        plt.close(fig)

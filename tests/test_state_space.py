@@ -274,3 +274,24 @@ def test_the_figures_draw_with_readable_text() -> None:
         plt.close(fig)
     with pytest.raises(ValueError, match="poles"):
         fig_ss.r_sweep_figure(np.ones(3), np.ones((2, 2)), np.ones(2), np.ones(2), -1.0)
+
+
+def test_the_figures_are_legible_and_clear_on_a_phone() -> None:
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    from coursekit.views.figure_log import figure_problems, measure
+    from coursekit.views.figures import state_space as fig_ss
+
+    m = st.PROPELLER_MAXIMA
+    figs = {"r_sweep_figure": fig_ss.r_sweep_figure(np.array(st.R_FACTORS), st.r_sweep(),
+                                                    control.poles(PROPELLER.transfer_function("identified")),
+                                                    st.propeller_lqr().poles, -m["angular_rate"] / m["angle"]),
+            "propeller_loops_figure": fig_ss.propeller_loops_figure(st.propeller_loops(), st.OVERSHOOT_PCT,
+                                                                    st.SETTLING_TIME),
+            "robot_release_figure": fig_ss.robot_release_figure(st.robot_release())}
+    for name, fig in figs.items():
+        assert figure_problems(measure(fig)) == [], name
+        plt.close(fig)

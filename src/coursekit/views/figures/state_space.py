@@ -2,7 +2,9 @@
 changes, the propeller's state feedback in the sampled loop, and the robot's discrete LQR after a
 release.
 
-Every text is at least 9 pt; legends sit in a corner the curves leave empty, or outside the axes.
+Every figure is :data:`coursekit.views.figures.style.WIDTH_IN` wide with its panels stacked in one
+column, every text at least :data:`~coursekit.views.figures.style.MIN_FONT_PT`; legends sit outside
+the axes.
 """
 
 from __future__ import annotations
@@ -12,11 +14,12 @@ from typing import Any
 import numpy as np
 
 from coursekit.studies.state_space import PropellerLoops, RobotRelease
+from coursekit.views.figures import style
 
 __all__ = ["FONT", "propeller_loops_figure", "r_sweep_figure", "robot_release_figure"]
 
 #: The smallest font of these figures, pt.
-FONT = 9.5
+FONT = style.MIN_FONT_PT
 
 
 def _style(ax: Any) -> None:
@@ -38,10 +41,9 @@ def r_sweep_figure(factors: np.ndarray, poles: np.ndarray, open_loop: np.ndarray
     poles = np.asarray(poles, dtype=complex)
     if poles.shape != (factors.size, 2):
         raise ValueError(f"poles must have shape ({factors.size}, 2), got {poles.shape}")
-    fig, (ax, zoom) = plt.subplots(1, 2, figsize=(9.2, 3.8), layout="constrained",
-                                   gridspec_kw={"width_ratios": [1.0, 1.25]})
+    fig, (ax, zoom) = plt.subplots(2, 1, figsize=style.figsize(2, height_in=6.6), layout="constrained")
     norm = LogNorm(factors.min(), factors.max())
-    for a, title in ((ax, "all of it"), (zoom, "near the plant")):
+    for a, title in ((ax, "the whole sweep"), (zoom, "near the plant")):
         for j in range(2):
             a.plot(poles[:, j].real, poles[:, j].imag, color="0.6", lw=0.8, zorder=1)
             sc = a.scatter(poles[:, j].real, poles[:, j].imag, c=factors, norm=norm, cmap="viridis", s=14,
@@ -64,8 +66,8 @@ def r_sweep_figure(factors: np.ndarray, poles: np.ndarray, open_loop: np.ndarray
     for a in (ax, zoom):
         a.set_ylim(-top, top)
     handles, labels = zoom.get_legend_handles_labels()
-    fig.legend(handles, labels, loc="outside lower center", ncol=3, fontsize=FONT, frameon=False)
-    bar = fig.colorbar(sc, ax=[ax, zoom], shrink=0.9, pad=0.01)
+    fig.legend(handles, labels, loc="outside lower center", ncol=2, fontsize=FONT, frameon=False)
+    bar = fig.colorbar(sc, ax=[ax, zoom], shrink=0.8, pad=0.02, aspect=30)
     bar.set_label("R / R (Bryson)", size=FONT + 0.5)
     bar.ax.tick_params(labelsize=FONT)
     return fig
@@ -73,12 +75,13 @@ def r_sweep_figure(factors: np.ndarray, poles: np.ndarray, open_loop: np.ndarray
 
 def propeller_loops_figure(loops: PropellerLoops, overshoot_pct: float, settling_time: float,
                            t_max: float = 3.0) -> Any:
-    """Left: the unit reference step of the continuous design, its gains held at ``T`` (emulation)
+    """Above: the unit reference step of the continuous design, its gains held at ``T`` (emulation)
     and the design redone for the sampled plant, with the requirement's overshoot and 2 % band.
-    Right: how far each sampled loop is from the continuous design, at the samples."""
+    Below, on the same time axis: how far each sampled loop is from the continuous design, at the
+    samples. One legend, under both."""
     import matplotlib.pyplot as plt
 
-    fig, (ax, gap) = plt.subplots(1, 2, figsize=(9.4, 3.6), layout="constrained")
+    fig, (ax, gap) = plt.subplots(2, 1, figsize=style.figsize(2, height_in=6.4), sharex=True, layout="constrained")
     t, y = loops.continuous
     e, d = loops.emulated, loops.discrete
     held = f"same K held at {loops.sample_time * 1e3:.0f} ms"
@@ -95,39 +98,39 @@ def propeller_loops_figure(loops: PropellerLoops, overshoot_pct: float, settling
     ax.set_ylim(0.0, 1.32)
     ax.set_ylabel("angle / reference")
     ax.set_title("unit step of the reference")
-    ax.legend(loc="lower right", fontsize=FONT, framealpha=0.95, bbox_to_anchor=(1.0, 0.3))
     ref = np.interp(e.t, t, y)
-    gap.plot(e.t, 100.0 * (e.y - ref), color="C1", lw=1.2, label=held)
-    gap.plot(d.t, 100.0 * (d.y - np.interp(d.t, t, y)), color="C0", lw=1.2, label="K designed for the samples")
+    gap.plot(e.t, 100.0 * (e.y - ref), color="C1", lw=1.2)
+    gap.plot(d.t, 100.0 * (d.y - np.interp(d.t, t, y)), color="C0", lw=1.2)
     gap.axhline(0.0, color="k", lw=0.6)
-    gap.set_ylabel("sampled minus continuous (% of the step)")
-    gap.set_title("at the samples")
-    gap.legend(loc="upper right", fontsize=FONT, framealpha=0.95)
+    gap.set_ylabel("sampled − continuous\n(% of the step)")
+    gap.set_title("sampled minus continuous, at the samples")
+    gap.set_xlabel("time (s)")
     for a in (ax, gap):
         a.set_xlim(0.0, t_max)
-        a.set_xlabel("time (s)")
         _style(a)
+    handles, labels = ax.get_legend_handles_labels()
+    fig.legend(handles, labels, loc="outside lower center", ncol=2, fontsize=FONT, frameon=False)
     return fig
 
 
 def robot_release_figure(release: RobotRelease, t_max: float = 2.0) -> Any:
     """The robot's discrete LQR released from a tilt: the tilt, the wheel angle (relative to the
-    chassis) and the commanded wheel acceleration, at the samples."""
+    chassis) and the commanded wheel acceleration, at the samples: three panels stacked on one time axis."""
     import matplotlib.pyplot as plt
 
     run = release.run
     keep = run.t <= t_max + 1e-12
-    fig, axes = plt.subplots(1, 3, figsize=(9.6, 3.2), layout="constrained")
+    fig, axes = plt.subplots(3, 1, figsize=style.figsize(3, height_in=7.2), sharex=True, layout="constrained")
     series = ((np.degrees(run.x[:, 0]), "tilt (deg)", "C0"),
               (np.degrees(run.x[:, 2]), "wheel angle (deg)", "C2"),
-              (run.u, "wheel acceleration (rad/s²)", "C1"))
+              (run.u, "wheel accel. (rad/s²)", "C1"))
     for a, (values, label, color) in zip(axes, series):
         a.step(run.t[keep], values[keep], where="post", color=color)
         a.axhline(0.0, color="k", lw=0.6)
         a.set_xlim(0.0, t_max)
-        a.set_xlabel("time (s)")
         a.set_ylabel(label)
         _style(a)
+    axes[-1].set_xlabel("time (s)")
     axes[0].axvline(release.settling_time, color="C3", ls="--", lw=1.0)
     axes[0].text(release.settling_time + 0.05, 0.6 * release.tilt_deg, "within 2 %\nfrom here", fontsize=FONT,
                  color="C3", va="top")
