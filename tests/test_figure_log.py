@@ -140,6 +140,16 @@ def test_a_legend_over_the_data_fails_outside_passes() -> None:
     assert kinds(fig) == []
 
 
+def test_a_figure_legend_below_an_axes_is_clear_of_lines_clipped_by_it() -> None:
+    """A line runs on below its axes' limits, where it is not drawn: a legend there covers nothing."""
+    t = np.linspace(0, 1, 100)
+    fig, ax = plt.subplots(figsize=(4, 3), layout="constrained")
+    ax.plot(t, 4 * t - 3, label="a ramp from far below")
+    ax.set_ylim(0, 1)
+    fig.legend(loc="outside lower center")
+    assert kinds(fig) == []
+
+
 def test_hidden_axes_do_not_count_their_tick_labels() -> None:
     fig, ax = blank()
     ax.text(0.5, 0.5, "only text", ha="center")

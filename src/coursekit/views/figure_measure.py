@@ -400,7 +400,8 @@ def measure(fig: Any) -> FigureRecord:
         frame = _shrunk(legend.get_window_extent(renderer), TOLERANCE_PX)
         own = {id(t) for t in legend.get_texts()} | {id(legend.get_title())}
         for line in lines:
-            if (ax is None or line.axes is ax) and _hits(_display_paths(line), frame):
+            clipped = _clip(frame, line)                    # a line is drawn only inside its axes
+            if clipped is not None and (ax is None or line.axes is ax) and _hits(_display_paths(line), clipped):
                 add("legend-data", legend, line)
         for t, bbox, _ in texts:
             if id(t) not in own and (ax is None or t.axes is ax) and _overlap(frame, bbox):
