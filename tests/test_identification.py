@@ -216,3 +216,26 @@ def test_identify_step_refuses_a_record_without_ringing() -> None:
     t = np.linspace(0.0, 10.0, 501)
     with pytest.raises(ValueError, match="peaks"):
         idn.identify_step(t, 1.0 - np.exp(-t))
+
+
+# ---------------------------------------------------------------- the figure
+def test_identification_figure_is_legible_and_clear() -> None:
+    """Chapter 1's figure, built as the chapter builds it: one column at the book's width, every
+    text legible on a phone, no collisions (coursekit.views.figure_log)."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    from coursekit.views.figure_log import figure_problems, measure
+    from coursekit.views.figures import style
+    from coursekit.views.figures.identification import identification_figure
+
+    fig = identification_figure(idn.swing_lab(), idn.step_lab())
+    try:
+        assert fig.get_figwidth() == pytest.approx(style.WIDTH_IN)
+        record = measure(fig)
+        assert figure_problems(record) == []
+        assert record.min_font_px >= style.MIN_FONT_PT * fig.dpi / 72 - 1e-9
+    finally:
+        plt.close(fig)
