@@ -46,3 +46,39 @@ def test_chapter05_figure_draws_the_steps_and_the_programme(ch05):
         np.testing.assert_allclose(lines[f"sampled, {v}"].get_ydata(), ch05.loops[v].response.y)
         np.testing.assert_allclose(right_lines[f"ramps, {v}"].get_ydata(), ch05.ramps[v].tilt_deg)
     np.testing.assert_allclose(right_lines["ramped set-point"].get_ydata(), ch05.ramps["published"].reference_deg)
+
+
+# -- legible on a phone, no collisions, time axes that show the action (issue 22) ----------------
+@pytest.fixture(scope="module")
+def book_data():
+    """The studies as the chapters build them (default arguments)."""
+    return closing_loops.chapter04(), closing_loops.chapter05()
+
+
+def _problems(fig):
+    import matplotlib.pyplot as plt
+
+    from coursekit.views.figure_log import figure_problems, measure
+
+    try:
+        return figure_problems(measure(fig))
+    finally:
+        plt.close(fig)
+
+
+def test_the_primer_figure_reads_on_a_phone():
+    from coursekit.views.figures.closing_loops import hold_primer_figure
+
+    assert _problems(hold_primer_figure(6.49, 0.05, 0.5)) == []        # chapter 3's call
+
+
+def test_chapter04_figure_reads_on_a_phone(book_data):
+    fig = chapter04_figure(book_data[0])
+    assert len(fig.axes) == 2 and fig.get_size_inches()[0] <= 4.8     # stacked in one column
+    assert _problems(fig) == []
+
+
+def test_chapter05_figure_reads_on_a_phone(book_data):
+    fig = chapter05_figure(book_data[1])
+    assert fig.axes[1].get_legend().get_title().get_text().startswith("1 deg set-point programme")
+    assert _problems(fig) == []

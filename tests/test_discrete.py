@@ -289,3 +289,75 @@ def test_bad_reference_or_measurement():
         pid.update(1.0, math.nan)
     with pytest.raises(ValueError, match="reference"):
         pid.update(math.nan, 0.0)
+
+
+# -- chapter 6's figures, legible on a phone, no collisions (issue 22) -------------------------
+@pytest.fixture(scope="module")
+def chapter6():
+    """The figures' data as chapter 6 builds them."""
+    from coursekit.plants import PROPELLER, ROBOT
+    from coursekit.studies.discrete_pid import (PROPELLER_PID, THESIS_PID, appendix_ix_loop, continuous_loop,
+                                                twip_thesis_loop)
+    from coursekit.studies.sample_time import (propeller_rate_choice, propeller_study, settling_time_curve,
+                                               twip_sample_time_study)
+
+    versions = ("published", "sign-corrected", "hardware-input", "corrected")
+    prop = PROPELLER.transfer_function("printed")
+    choice = propeller_rate_choice()
+    return {
+        "cont": continuous_loop(ROBOT.transfer_function("published"), THESIS_PID, t_final=1.0),
+        "disc": twip_thesis_loop("published", 0.005),
+        "app": appendix_ix_loop(),
+        "studies": {v: twip_sample_time_study(v) for v in versions},
+        "pstudy": propeller_study((0.005, 0.010, choice.chosen, 0.050, choice.rule_of_thumb)),
+        "curve": settling_time_curve(prop, PROPELLER_PID, np.geomspace(0.005, 0.3, 36), t_final=30.0),
+        "pcont": continuous_loop(prop, PROPELLER_PID, t_final=30.0, n_points=30001),
+        "chosen": choice.chosen,
+    }
+
+
+def _problems(fig):
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    from coursekit.views.figure_log import figure_problems, measure
+
+    try:
+        assert fig.get_size_inches()[0] <= 4.8                       # one column
+        return figure_problems(measure(fig))
+    finally:
+        plt.close(fig)
+
+
+def test_figure_radius_reads_on_a_phone(chapter6):
+    from coursekit.views.figures.discrete_pid import figure_radius
+
+    fig = figure_radius(chapter6["studies"], title="Thesis PID (Eqs. (86)-(88)) with a zero-order hold")
+    assert _problems(fig) == []
+
+
+def test_figure_growth_stacks_one_panel_per_plant_and_reads_on_a_phone(chapter6):
+    from coursekit.views.figures.discrete_pid import figure_growth
+
+    fig = figure_growth(chapter6["studies"])
+    assert [ax.get_title() for ax in fig.axes] == list(chapter6["studies"])
+    assert len({round(ax.get_position().x0, 3) for ax in fig.axes}) == 1  # one column
+    assert _problems(fig) == []
+
+
+@pytest.mark.parametrize("with_tustin", [False, True])
+def test_figure_discrete_vs_continuous_reads_on_a_phone(chapter6, with_tustin):
+    from coursekit.views.figures.discrete_pid import figure_discrete_vs_continuous
+
+    fig = figure_discrete_vs_continuous(chapter6["cont"], chapter6["disc"],
+                                        tustin=chapter6["app"] if with_tustin else None)
+    assert _problems(fig) == []
+
+
+def test_figure_propeller_reads_on_a_phone(chapter6):
+    from coursekit.views.figures.discrete_pid import figure_propeller
+
+    fig = figure_propeller(chapter6["pstudy"], chapter6["curve"], chapter6["pcont"], chapter6["chosen"])
+    assert _problems(fig) == []

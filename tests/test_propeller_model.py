@@ -153,3 +153,112 @@ def test_linear_vs_nonlinear_final_angles() -> None:
     assert cmp.final_nonlinear == pytest.approx(math.asin(math.pi / 4), abs=1e-4)
     with pytest.raises(ValueError, match="target_angle"):
         pm.linear_vs_nonlinear(1.2)
+
+
+# -- chapters 11 and 12's figures, legible on a phone, no collisions (issue 22) -------------------
+def _problems(fig):
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    from coursekit.views.figure_log import figure_problems, measure
+
+    try:
+        assert fig.get_size_inches()[0] <= 4.8                       # one column
+        return figure_problems(measure(fig))
+    finally:
+        plt.close(fig)
+
+
+def _chapter12_step_calls():
+    """step_figure's calls in chapter 12 (and chapter 11's open-loop variants), with their data."""
+    from coursekit.design.leadlag import lead_lag_pole_placement
+    from coursekit.design.loops import unity_feedback
+    from coursekit.design.pole_placement import design_poles, pid_pole_cancellation, pid_pole_placement
+    from coursekit.design.state_feedback import (ackermann, companion_form, integral_loop, reference_gain,
+                                                 state_feedback_integral, state_feedback_loop)
+    from coursekit.design.ziegler_nichols import ziegler_nichols
+    from coursekit.studies.propeller_tuning import (DESIGN_OVERSHOOT_PCT, DESIGN_SETTLING_TIME, FAR_POLE_FACTOR,
+                                                    REPORT_LEAD_LAG, REPORT_PP_PID, REPORT_STATE_GAIN,
+                                                    REPORT_ZN_PI, disturbance_loop)
+
+    G = PROPELLER.transfer_function("printed")
+    zn = ziegler_nichols(17.0, 9.0, "PI")
+    pair = design_poles(DESIGN_OVERSHOOT_PCT, DESIGN_SETTLING_TIME)
+    far = FAR_POLE_FACTOR * pair[0].real
+    spec = pid_pole_placement(G, [*pair, far])
+    ll = lead_lag_pole_placement(G, [*pair, far, 1.2 * far], REPORT_LEAD_LAG.poles[0])
+    A, B, C = companion_form(G)
+    K = ackermann(A, B, pair)
+    K_i, k_i = state_feedback_integral(A, B, C, [*pair, far])
+    return {
+        "variants": (dict(loops={"G(s) as printed (a1 = 0.632)": G,
+                                 "identified plant (a1 = 0.719)": PROPELLER.transfer_function("identified")},
+                          t_final=15.0, requirement=None, reference=None, ylabel="angle (rad) for a 1 V step")),
+        "ziegler-nichols": dict(loops={"report's PI, as printed": unity_feedback(REPORT_ZN_PI, G),
+                                       f"Kp = {zn.kp:.2f}, Ti = {zn.ti:.2f} s, standard form":
+                                           unity_feedback(zn.pid, G)}, t_final=60.0),
+        "pole placement": dict(loops={"report's gains": unity_feedback(REPORT_PP_PID, G),
+                                      "target from the requirement": unity_feedback(spec, G)}, t_final=8.0),
+        "disturbance": dict(loops={"pole cancellation": disturbance_loop(pid_pole_cancellation(G, -pair[0].real), G),
+                                   "pole placement, target from the requirement": disturbance_loop(spec, G)},
+                            t_final=12.0, requirement=None, reference=0.0,
+                            ylabel="angle (rad) after a 1 V input disturbance"),
+        "lead-lag": dict(loops={"report's lead-lag (unstable)": unity_feedback(REPORT_LEAD_LAG, G),
+                                "lead-lag by pole placement": unity_feedback(ll, G)}, t_final=4.0, ylim=(-0.5, 2.5)),
+        "state feedback": dict(loops={
+            "report's K, with Nbar added (shape only)":
+                state_feedback_loop(A, B, C, REPORT_STATE_GAIN, reference_gain(A, B, C, REPORT_STATE_GAIN)),
+            "poles from the requirement, Nbar": state_feedback_loop(A, B, C, K, reference_gain(A, B, C, K)),
+            "poles from the requirement, integral action": integral_loop(A, B, C, K_i, k_i)}, t_final=5.0),
+    }
+
+
+@pytest.mark.parametrize("case", ["variants", "ziegler-nichols", "pole placement", "disturbance", "lead-lag",
+                                  "state feedback"])
+def test_step_figure_reads_on_a_phone(case):
+    from coursekit.views.figures.propeller import step_figure
+
+    assert _problems(step_figure(**_chapter12_step_calls()[case])) == []
+
+
+def test_step_figure_leaves_out_only_what_its_ylim_hides():
+    """The unstable lead-lag leaves the view: the samples far outside it are blanked, those inside
+    (and the first one past each edge) are the step response's."""
+    from coursekit.design.loops import unity_feedback
+    from coursekit.studies.propeller_tuning import REPORT_LEAD_LAG, step_samples
+    from coursekit.views.figures.propeller import step_figure
+
+    import matplotlib.pyplot as plt
+
+    T = unity_feedback(REPORT_LEAD_LAG, PROPELLER.transfer_function("printed"))
+    fig = step_figure({"unstable": T}, t_final=4.0, requirement=None, ylim=(-0.5, 2.5))
+    line = fig.axes[0].get_lines()[0]
+    x, y = (np.asarray(v, dtype=float) for v in line.get_data())
+    ref = step_samples(T, x)
+    inside = (ref >= -0.5) & (ref <= 2.5)
+    assert np.isnan(y).any() and np.array_equal(y[inside], ref[inside])
+    beside_inside = np.zeros_like(inside)
+    beside_inside[1:] |= inside[:-1]
+    beside_inside[:-1] |= inside[1:]
+    near_edge = ~inside & beside_inside
+    assert np.array_equal(y[near_edge], ref[near_edge])
+    plt.close(fig)
+
+
+def test_bode_figure_reads_on_a_phone():
+    from coursekit.design.frequency import pid_frequency_response
+    from coursekit.studies.propeller_tuning import FR_CROSSOVER, FR_PHASE_MARGIN
+    from coursekit.views.figures.propeller import bode_figure
+
+    G = PROPELLER.transfer_function("printed")
+    fr = pid_frequency_response(G, FR_CROSSOVER, FR_PHASE_MARGIN)
+    assert _problems(bode_figure({"G(s)": G, "10 G(s)": 10 * G, "PID x G(s)": fr.transfer_function() * G})) == []
+
+
+def test_proportional_sweep_figure_reads_on_a_phone():
+    from coursekit.views.figures.propeller import proportional_sweep_figure
+
+    fig = proportional_sweep_figure(PROPELLER.transfer_function("printed"), np.linspace(0.0, 60.0, 301), 17, 9)
+    assert _problems(fig) == []

@@ -148,3 +148,21 @@ def test_bad_arguments_raise():
         rd.steady_state_error_needs(error=0.0)
     with pytest.raises(ValueError, match="t_final"):
         rd.design_for(rd.REQUIREMENTS, t_final=-1.0)
+
+
+def test_the_figure_reads_on_a_phone(d):
+    """Issue 22: one column, no text under 9 CSS px on a phone, no collisions (the locus's legend
+    sits above its axes, clear of the requirement region), the step's action on its time axis."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    from coursekit.views.figure_log import figure_problems, measure
+
+    fig = worked_design_figure(d)
+    try:
+        assert fig.get_size_inches()[0] <= 4.8
+        assert figure_problems(measure(fig)) == []
+    finally:
+        plt.close(fig)

@@ -29,6 +29,7 @@ from coursekit.studies.discrete_pid import (
 from coursekit.studies.open_closed_loop import twip_discrete_summary
 from coursekit.studies.propeller_tuning import propeller_discrete_designs
 from coursekit.studies.sample_time import SampleTimeStudy
+from coursekit.views.figures import style
 from coursekit.views.tables import Markdown, Table
 
 __all__ = [
@@ -103,8 +104,16 @@ def propeller_discrete_designs_table(sample_time: float | None = None, t_final: 
 
 
 # --------------------------------------------------------------------------
-# figures
+# figures: one column style.WIDTH_IN wide, panels stacked, no text under style.MIN_FONT_PT (issue 22)
 # --------------------------------------------------------------------------
+#: The size of every text of these figures (points): the titles one point larger.
+FONT = style.MIN_FONT_PT
+TITLE_FONT = style.MIN_FONT_PT + 1
+#: How far above its lines :func:`figure_growth` lifts the top of each panel (a share of the decades
+#: the lines span): room for the legend in the upper left, clear of lines rising to the right.
+GROWTH_HEADROOM = 0.45
+
+
 def _plt() -> Any:
     import matplotlib.pyplot as plt
 
@@ -112,49 +121,56 @@ def _plt() -> Any:
     return plt
 
 
+def _legend_above(ax: Any, **kwargs: Any) -> Any:
+    """The axes' legend above it, outside the data (these panels' lines never leave the top)."""
+    opts = dict(fontsize=FONT, loc="lower center", bbox_to_anchor=(0.5, 1.0), frameon=False,
+                handlelength=1.8, columnspacing=1.2, borderaxespad=0.2)
+    return ax.legend(**(opts | kwargs))
+
+
 def figure_radius(studies: dict[str, SampleTimeStudy], title: str = "") -> Any:
     """Largest gain-dependent ``|z|`` against the sample time, one line per study."""
     if not studies:
         raise ValueError("studies must not be empty")
     plt = _plt()
-    fig, ax = plt.subplots(figsize=(7.0, 3.6), layout="constrained")
+    fig, ax = plt.subplots(figsize=style.figsize(1, height_in=3.4), layout="constrained")
     for name, st in studies.items():
         ax.semilogx(st.limit.grid * 1e3, st.limit.radius, label=name)
         ax.plot(np.array(st.sample_times) * 1e3, st.radii, "o", color=ax.lines[-1].get_color(), ms=4)
     ax.axhline(1.0, color="k", lw=0.8, ls="--")
-    ax.text(ax.get_xlim()[0] * 1.1, 1.0, " unit circle", va="bottom", fontsize="small")
-    ax.set_xlabel("sample time T (ms)")
-    ax.set_ylabel("largest |z| of the closed loop")
-    ax.legend(fontsize="small")
+    ax.text(ax.get_xlim()[0] * 1.1, 1.0, " unit circle", va="bottom", fontsize=FONT)
+    ax.set_xlabel("sample time T (ms)", fontsize=FONT)
+    ax.set_ylabel("largest |z| of the closed loop", fontsize=FONT)
+    ax.tick_params(labelsize=FONT)
+    ax.legend(fontsize=FONT, loc="upper left")
     if title:
-        ax.set_title(title)
+        ax.set_title(title, fontsize=TITLE_FONT)
     return fig
 
 
 def figure_growth(studies: dict[str, SampleTimeStudy], t_show: float = 0.25) -> Any:
-    """``|y|`` on a log scale for each study's sample times: a straight line is an exponential."""
+    """``|y|`` on a log scale for each study's sample times: a straight line is an exponential.
+    One panel per study, stacked in one column."""
     if not studies:
         raise ValueError("studies must not be empty")
     plt = _plt()
     n = len(studies)
-    cols = 2 if n > 1 else 1
-    rows = math.ceil(n / cols)
-    fig, axes = plt.subplots(rows, cols, figsize=(7.0, 2.6 * rows), layout="constrained", sharex=True,
-                             squeeze=False)
+    fig, axes = plt.subplots(n, 1, figsize=style.figsize(n, height_in=0.5 + 2.3 * n), layout="constrained",
+                             sharex=True, squeeze=False)
     for ax, (name, st) in zip(axes.flat, studies.items()):
         for lp in st.loops:
             t, y = lp.response.t, np.abs(lp.response.y)
             keep = (t <= t_show) & (y > 0)
             ax.semilogy(t[keep], y[keep], drawstyle="steps-post",
                         label=f"T = {lp.sample_time * 1e3:g} ms, |z| = {lp.radius:.3f}")
-        ax.set_title(name, fontsize="medium")
-        ax.legend(fontsize="x-small")
-        ax.set_ylabel("|tilt| (rad)")
-    for ax in axes[-1]:
-        ax.set_xlabel("time (s)")
-    for ax in list(axes.flat)[n:]:
-        ax.set_visible(False)
-    fig.suptitle("Unit step in the tilt reference, thesis PID, ZOH", fontsize="medium")
+        ax.set_title(name, fontsize=FONT)
+        lo, hi = ax.get_ylim()                      # headroom above the lines for the legend
+        ax.set_ylim(lo, hi * (hi / lo) ** GROWTH_HEADROOM)
+        ax.legend(fontsize=FONT, loc="upper left", handlelength=1.5, borderaxespad=0.3, labelspacing=0.3)
+        ax.set_ylabel("|tilt| (rad)", fontsize=FONT)
+        ax.tick_params(labelsize=FONT)
+    axes[-1, 0].set_xlabel("time (s)", fontsize=FONT)
+    fig.suptitle("Unit step in the tilt reference, thesis PID, ZOH", fontsize=TITLE_FONT)
     return fig
 
 
@@ -163,11 +179,11 @@ def figure_discrete_vs_continuous(cont: ContinuousLoop, disc: DiscreteLoopStudy,
                                   t_zoom: float = 0.05) -> Any:
     """The continuous design, the ZOH loop and (optionally) Apêndice IX's all-Tustin loop.
 
-    Left: the whole run; right: the first ``t_zoom`` seconds, sample by sample.
+    Top: the whole run; bottom: the first ``t_zoom`` seconds, sample by sample.
     """
     plt = _plt()
-    fig, (ax, az) = plt.subplots(1, 2, figsize=(7.6, 3.4), layout="constrained",
-                                 gridspec_kw={"width_ratios": [2.2, 1]})
+    fig, (ax, az) = plt.subplots(2, 1, figsize=style.figsize(2, height_in=5.9 if tustin is not None else 5.6),
+                                 layout="constrained")
     r = disc.response
     zoh_label = f"ZOH plant, discrete PID, T = {disc.sample_time * 1e3:g} ms"
     for axis, t_end in ((ax, float(cont.t[-1])), (az, t_zoom)):
@@ -183,18 +199,20 @@ def figure_discrete_vs_continuous(cont: ContinuousLoop, disc: DiscreteLoopStudy,
         axis.axhline(1.0, color="0.5", lw=0.8, ls=":")
         axis.set_ylim(*ylim)
         axis.set_xlim(0, t_end)
-        axis.set_xlabel("time (s)")
-    ax.set_ylabel("tilt (rad), unit step in the reference")
-    az.set_title(f"first {t_zoom * 1e3:g} ms", fontsize="small")
-    ax.legend(fontsize="x-small", loc="upper right")
+        axis.set_xlabel("time (s)", fontsize=FONT)
+        axis.set_ylabel("tilt (rad)", fontsize=FONT)
+        axis.tick_params(labelsize=FONT)
+    az.set_title(f"first {t_zoom * 1e3:g} ms", fontsize=FONT)
+    _legend_above(ax, title="unit step in the reference", title_fontsize=TITLE_FONT)
     return fig
 
 
 def figure_propeller(study: SampleTimeStudy, curve: tuple[np.ndarray, np.ndarray, np.ndarray],
                      cont: ContinuousLoop, chosen: float, t_show: float = 10.0) -> Any:
-    """Propeller loop: responses at the study's sample times, and settling time against T."""
+    """Propeller loop: responses at the study's sample times (top), and settling time against T
+    (bottom)."""
     plt = _plt()
-    fig, (ax1, ax2) = plt.subplots(1, 2, figsize=(7.6, 3.2), layout="constrained")
+    fig, (ax1, ax2) = plt.subplots(2, 1, figsize=style.figsize(2, height_in=6.2), layout="constrained")
     keep = cont.t <= t_show
     ax1.plot(cont.t[keep], cont.y[keep], color="k", lw=1.5, label="continuous")
     for lp in study.loops:
@@ -202,16 +220,18 @@ def figure_propeller(study: SampleTimeStudy, curve: tuple[np.ndarray, np.ndarray
         k = t <= t_show
         ax1.step(t[k], y[k], where="post", lw=1, label=f"T = {lp.sample_time * 1e3:g} ms")
     ax1.axhline(1.0, color="0.5", lw=0.8, ls=":")
-    ax1.set_xlabel("time (s)")
-    ax1.set_ylabel("angle / reference")
-    ax1.legend(fontsize="x-small")
+    ax1.set_xlabel("time (s)", fontsize=FONT)
+    ax1.set_ylabel("angle / reference", fontsize=FONT)
+    ax1.legend(fontsize=FONT, loc="lower right", ncols=2, handlelength=1.5, columnspacing=1.0)
     T, ts, os_ = curve
     ax2.semilogx(T * 1e3, ts, ".-", label="settling time (2 %)")
     ax2.axhline(cont.metrics.settling_time, color="k", lw=0.8, label="continuous loop")
     ts_max = PROPELLER_REQUIREMENTS.settling_time
     ax2.axhline(ts_max, color="r", lw=0.8, ls="--", label=f"requirement {ts_max:g} s")
     ax2.axvline(chosen * 1e3, color="0.4", lw=0.8, ls=":", label=f"chosen T = {chosen * 1e3:g} ms")
-    ax2.set_xlabel("sample time T (ms)")
-    ax2.set_ylabel("settling time (s)")
-    ax2.legend(fontsize="x-small")
+    ax2.set_xlabel("sample time T (ms)", fontsize=FONT)
+    ax2.set_ylabel("settling time (s)", fontsize=FONT)
+    _legend_above(ax2, ncols=2)
+    for ax in (ax1, ax2):
+        ax.tick_params(labelsize=FONT)
     return fig

@@ -9,6 +9,7 @@ import control
 import numpy as np
 
 from coursekit.studies.requirements_design import WorkedDesign
+from coursekit.views.figures import style
 
 __all__ = ["LOCUS_XLIM", "LOCUS_YLIM", "locus_branches", "worked_design_figure"]
 
@@ -38,12 +39,16 @@ def _region(ax: Any, design: WorkedDesign) -> None:
 
 
 def worked_design_figure(design: WorkedDesign) -> Any:
-    """Left: the locus for K < 0 with the requirement region, the design pole and the chosen
-    closed-loop poles; right: the tilt's step, continuous and sampled at the design's sample time,
-    with the 2 % band around the final value."""
+    """Top: the locus for K < 0 with the requirement region, the design pole and the chosen
+    closed-loop poles; bottom: the tilt's step, continuous and sampled at the design's sample time,
+    with the 2 % band around the final value. One column :data:`style.WIDTH_IN` wide, no text
+    under :data:`style.MIN_FONT_PT` (issue 22); the locus's legend sits above its axes, where it
+    covers neither the region nor the locus."""
     import matplotlib.pyplot as plt
 
-    fig, (left, right) = plt.subplots(1, 2, figsize=(9.5, 3.8), layout="constrained")
+    font, title_font = style.MIN_FONT_PT, style.MIN_FONT_PT + 1
+    fig, (left, right) = plt.subplots(2, 1, figsize=style.figsize(2, height_in=7.6), layout="constrained",
+                                      height_ratios=[1.25, 1])
     _region(left, design)
     _gains, loci = locus_branches(design)
     for k in range(loci.shape[1]):
@@ -61,10 +66,11 @@ def worked_design_figure(design: WorkedDesign) -> Any:
     left.axvline(0, color="0.6", lw=0.6)
     left.set_xlim(*LOCUS_XLIM)
     left.set_ylim(*LOCUS_YLIM)
-    left.set_xlabel("real part (1/s)", fontsize=10)
-    left.set_ylabel("imaginary part (1/s)", fontsize=10)
-    left.set_title("the locus for K < 0 (180° rules)", fontsize=10)
-    left.legend(fontsize=9, loc="lower left", framealpha=0.9)
+    left.set_xlabel("real part (1/s)", fontsize=font)
+    left.set_ylabel("imaginary part (1/s)", fontsize=font)
+    left.legend(fontsize=font, title="the locus for K < 0 (180° rules)", title_fontsize=title_font,
+                loc="lower center", bbox_to_anchor=(0.5, 1.0), ncols=2, frameon=False, handlelength=1.6,
+                columnspacing=1.0, borderaxespad=0.2)
 
     final = design.final_value
     right.axhspan(0.98 * final, 1.02 * final, color="tab:green", alpha=0.15, lw=0, label="2 % of the final value")
@@ -74,10 +80,10 @@ def worked_design_figure(design: WorkedDesign) -> Any:
     right.axhline(1.0, color="k", lw=0.8, ls=":", label="reference")
     right.set_xlim(0.0, 2.0)
     right.set_ylim(0.0, 1.15 * max(float(np.max(design.y)), 1.0))
-    right.set_xlabel("time (s)", fontsize=10)
-    right.set_ylabel("tilt / tilt reference", fontsize=10)
-    right.set_title("unit step in the tilt reference", fontsize=10)
-    right.legend(fontsize=9, loc="lower right", framealpha=0.9)
+    right.set_xlabel("time (s)", fontsize=font)
+    right.set_ylabel("tilt / tilt reference", fontsize=font)
+    right.set_title("unit step in the tilt reference", fontsize=title_font)
+    right.legend(fontsize=font, loc="lower right", ncols=2, framealpha=0.9, handlelength=1.6, columnspacing=1.0)
     for ax in (left, right):
-        ax.tick_params(labelsize=9)
+        ax.tick_params(labelsize=font)
     return fig
