@@ -76,3 +76,22 @@ def test_bad_input_names_the_parameter():
         fl.plain_loop("none", microstep=3)
     with pytest.raises(ValueError, match="period"):
         fl.quanta(0.0)
+
+
+def test_the_figures_are_legible_on_a_phone_without_collisions():
+    """Chapter 7's windup and limit-cycle figures (issue 22): 4.8 in wide, 10 pt, legends below."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    from coursekit.views.figure_log import figure_problems, measure
+    from coursekit.views.figures.firmware_limits import limit_cycle_figure, windup_figure
+
+    wr = fl.windup_runs()
+    plain = {k: fl.plain_loop(k) for k in ("none", "clamp")}
+    for fig in (windup_figure(wr, plain), limit_cycle_figure(fl.limit_cycles(), fl.quanta()["accel_lsb_tilt_deg"])):
+        record = measure(fig)
+        assert figure_problems(record) == [], figure_problems(record)
+        assert record.natural_px[0] <= 550 and fig.legends
+        plt.close(fig)

@@ -17,7 +17,9 @@ import pytest  # noqa: E402
 
 from coursekit.sim import twin  # noqa: E402
 from coursekit.sources import cintra2021 as src  # noqa: E402
+from coursekit.studies import twin as st  # noqa: E402
 from coursekit.views import twin_animation as anim  # noqa: E402
+from coursekit.views.figure_log import figure_problems, measure  # noqa: E402
 from coursekit.views import twin_widget as tw  # noqa: E402
 from coursekit.views.figures import twin as tv  # noqa: E402
 
@@ -39,6 +41,11 @@ def runs() -> dict[str, twin.TwinRun]:
 @pytest.fixture(scope="module")
 def modes() -> list[twin.TwinRun]:
     return [_run(2.0, microstep=m) for m in twin.MICROSTEPS]
+
+
+@pytest.fixture(scope="module")
+def settles_early() -> twin.TwinRun:
+    return st.release(4)                              # chapter 7's 6 s release: settled within 0.2 s
 
 
 @pytest.fixture(autouse=True)
@@ -84,16 +91,16 @@ def test_run_figure_panels_lines_and_labels(runs):
         assert ax.get_ylabel().strip() and "(" in ax.get_ylabel(), "each y axis names its unit"
     assert d.get_xlabel() == "time (s)"
     np.testing.assert_allclose(_line(a, "true tilt").get_ydata(), r.tilt)
-    np.testing.assert_allclose(_line(a, "firmware's estimate (currentAngle)").get_ydata(), r.estimate)
+    np.testing.assert_allclose(_line(a, "estimate (currentAngle)").get_ydata(), r.estimate)
     np.testing.assert_allclose(_line(a, "target (targetAngle)").get_ydata(), r.target)
     assert not ({STOP, -STOP} & _hlines(a)), "the stop angle is drawn only when it is reached"
-    np.testing.assert_allclose(_line(b, "commanded (controlOutput)").get_ydata(), r.command)
-    np.testing.assert_allclose(_line(b, "motor speed, limited (speedMotor1)").get_ydata(), r.motor_speed[:, 0])
+    np.testing.assert_allclose(_line(b, "controlOutput").get_ydata(), r.command)
+    np.testing.assert_allclose(_line(b, "speedMotor1 (limited)").get_ydata(), r.motor_speed[:, 0])
     assert {SPEED_LIMIT, -SPEED_LIMIT} <= _hlines(b)
     np.testing.assert_allclose(_line(c, "STEP rate, motor 1").get_ydata(), r.step_rate[:, 0])
-    np.testing.assert_allclose(_line(rpm, "|wheel speed| relative to the chassis").get_ydata(), r.loads["rpm"])
+    np.testing.assert_allclose(_line(rpm, "|wheel speed| (right)").get_ydata(), r.loads["rpm"])
     ratio = r.loads["torque"] / r.loads["available_torque"]
-    np.testing.assert_allclose(_line(d, "motor torque needed / available").get_ydata(), ratio)
+    np.testing.assert_allclose(_line(d, "torque needed / available").get_ydata(), ratio)
     assert 1.0 in _hlines(d)
     shaded = [p for p in d.patches if np.isfinite(p.get_x())]
     assert len(shaded) == len(tv._spans(tv.driving(r), r.t)) >= 1
@@ -105,14 +112,14 @@ def test_run_figure_marks_the_stop_angle_and_the_fall(runs):
     fig = tv.run_figure(r, title="a custom title")
     a = fig.axes[0]
     assert {STOP, -STOP} <= _hlines(a)
-    assert any(ln.get_label() == "lies on the floor" for ln in a.lines)
+    assert any(ln.get_label() == "on the floor" for ln in a.lines)
     assert fig._suptitle.get_text() == "a custom title"
 
 
 def test_run_figure_shows_imu_full_scale_and_both_motors_when_they_differ(runs):
     fig = tv.run_figure(runs["not credible"])        # full step: the IMU saturates
     labels = [ln.get_label() for ln in fig.axes[3].lines]
-    assert "IMU reading at full scale" in labels
+    assert "IMU at full scale" in labels
     r = runs["balanced"]                               # setSpeedMotor1 tests tspeed: motor 2's rate differs
     assert not np.allclose(r.step_rate[:, 0], r.step_rate[:, 1])
     assert "STEP rate, motor 2" in [ln.get_label() for ln in tv.run_figure(r).axes[2].lines]
@@ -150,6 +157,62 @@ def test_compare_figure_refuses_bad_input(modes):
         tv.compare_figure(modes, ["a"])
     with pytest.raises(ValueError, match="runs must not be empty"):
         tv.compare_figure([])
+
+
+def test_run_figure_is_legible_on_a_phone_without_collisions(settles_early, runs):
+    """Chapter 7's runs (issue 22): 4.8 in wide, 10 pt, legends below the panels, no collisions."""
+    for r, title in ((settles_early, "Released from 3 deg, 1/4 step, speed loop off"),
+                     (st.push(4, 0.23), "A push of 0.23 N s at 2 s, 1/4 step"),
+                     (st.stop_run(), "A push too large: the estimate passes 40 deg, the firmware stops the motors"),
+                     (runs["not credible"], None)):
+        fig = tv.run_figure(r, title=title)
+        record = measure(fig)
+        assert figure_problems(record) == [], (title, figure_problems(record))
+        assert record.natural_px[0] <= 550
+        plt.close(fig)
+
+
+def test_run_figure_time_axis_follows_the_action(settles_early, runs):
+    fig = tv.run_figure(settles_early, title="released")
+    d = fig.axes[3]
+    assert d.get_xlim() == (0.0, 0.4)                 # settled at 0.145 s: 2.5 times that, rounded up
+    head = fig._suptitle.get_text().replace("\n", " ")
+    assert head.startswith("released (first 0.4 s of 6 s shown; after it the tilt stays between")
+    late = settles_early.tilt[settles_early.t > 0.4]
+    assert f"{late.min():.2g} and {late.max():.2g} deg)" in head
+    fig = tv.run_figure(settles_early, t_max=2.0)
+    assert fig.axes[3].get_xlim() == (0.0, 2.0)
+    assert "first 2 s of 6 s shown" in fig._suptitle.get_text().replace("\n", " ")
+    whole = runs["not upright"]                       # moves to its end: shown whole, nothing said
+    fig = tv.run_figure(whole)
+    assert fig.axes[3].get_xlim() == (0.0, float(whole.t[-1])) and "shown" not in fig._suptitle.get_text()
+    with pytest.raises(ValueError, match="t_max"):
+        tv.run_figure(whole, t_max=-1.0)
+    t = np.linspace(0.0, 6.0, 601)
+    assert tv.time_view(t, np.exp(-t / 0.1)) == 1.0     # settled at 0.39 s: 2.5 x 0.39, rounded up
+    assert tv.time_view(t, np.sin(t)) == 6.0
+    assert tv.time_view(t, np.zeros_like(t)) == 6.0
+
+
+def test_compare_figure_is_legible_on_a_phone_and_shows_the_action(modes, runs):
+    """Chapter 7's five release modes and its set-point runs; chapter 10's push (issue 22)."""
+    release = [st.release(m) for m in twin.MICROSTEPS]
+    labels = [("full" if m == 1 else f"1/{m}") + " step" for m in twin.MICROSTEPS]
+    for fig in (tv.compare_figure(release, labels, quantity="tilt"),
+                tv.compare_figure([st.setpoint_program(4, "step"), st.setpoint_program(4, "ramp")],
+                                  ["steps (Fig. 45)", "ramps (Fig. 46)"], quantity="tilt"),
+                tv.compare_figure(modes, quantity="motor_speed", title="the five modes' motor speed")):
+        record = measure(fig)
+        assert figure_problems(record) == [], figure_problems(record)
+        assert fig.legends and not fig.axes[0].get_legend(), "the legend is below the axes"
+        plt.close(fig)
+    fig = tv.compare_figure(release, labels)
+    ax = fig.axes[0]
+    assert ax.get_xlim() == (0.0, 1.5) and ax.get_title().startswith("(first 1.5 s of 6 s shown")
+    assert [ln.get_label() for ln in ax.lines][:5] == [f"{lab}: {tv.verdict(r)}" for r, lab in zip(release, labels)]
+    assert tv.compare_figure(release, labels, t_max=6.0).axes[0].get_xlim() == (0.0, 5.995)
+    fig = tv.compare_figure([release[2], runs["fell"]], ["1/4 step", "wired backwards"])   # runs of two lengths
+    assert fig.axes[0].get_xlim()[1] < 1.0 and figure_problems(measure(fig)) == []
 
 
 def test_credibility_table_one_row_per_run_with_the_verdicts(runs):
@@ -312,17 +375,18 @@ def test_animation_plays_in_chromium(chromium, runs, ten_seconds, tmp_path):
         # Play, and note the page's clock at the click (the same task as the animation's start).
         clicked = page.evaluate("(id) => { const t = performance.now();"
                                 " document.getElementById(id + '-play').click(); return t; }", ids[0])
-        shown = ("([id, w]) => { const e = document.getElementById(id);"
-                 " return [+(e.dataset.time || 0), (performance.now() - w) / 1000]; }")
-        page.wait_for_function("(id) => +(document.getElementById(id).dataset.time || 0) >= 0.5",
+        shown = ("([id, w]) => { const e = document.getElementById(id);"   # the play clock of the frame shown
+                 " return [+(e.dataset.clock || 0), (performance.now() - w) / 1000]; }")
+        page.wait_for_function("(id) => +(document.getElementById(id).dataset.clock || 0) >= 0.5",
                                arg=ids[0])
         t_run, elapsed = page.evaluate(shown, [ids[0], clicked])
         assert frames()[1][0] == 0, "the other animation does not move"
-        # Real time, however busy the machine: never ahead of the clock, and each frame drawn
-        # shows the run at the clock's time of its drawing, less one sample of the run.
+        # On the play clock (real time while the robot moves, FAST times faster while it stands
+        # still), however busy the machine: never ahead of the clock, and each frame drawn shows
+        # the run at the clock's time of its drawing, less one sample.
         assert t_run <= elapsed + 1e-3, f"{t_run} s of the run shown after {elapsed} s"
-        step = float(np.max(np.diff(anim.animation_data(ten_seconds)["t"])))
-        page.wait_for_function("([id, t]) => +document.getElementById(id).dataset.time > t",
+        step = float(np.max(np.diff(anim.animation_data(ten_seconds)["play"])))
+        page.wait_for_function("([id, t]) => +document.getElementById(id).dataset.clock > t",
                                arg=[ids[0], t_run])
         t_next, _ = page.evaluate(shown, [ids[0], clicked])
         assert t_next >= elapsed - step - 1e-3, f"{t_next} s of the run shown after {elapsed} s"
@@ -340,6 +404,89 @@ def test_animation_plays_in_chromium(chromium, runs, ten_seconds, tmp_path):
         page.close()
     assert not errors
     assert all(u.startswith(("about:", "data:")) for u in requests), requests
+
+
+def test_animation_plays_still_parts_fast_and_moving_parts_in_real_time(settles_early, runs):
+    # Settles early: real time for the swing and HOLD after it, the rest FAST times faster.
+    d = anim.animation_data(settles_early)
+    t, play, speed = np.array(d["t"]), np.array(d["play"]), np.array(d["speed"])
+    assert play[0] == 0.0 and np.all(np.diff(play) > 0), "every frame is shown, in order"
+    settled = tv.action_end(settles_early.t, settles_early.tilt)
+    assert settled < 0.3
+    real = t[1:][speed[1:] == 1]
+    assert real.max() < settled + anim.HOLD + 0.1 and np.all(speed[1:][t[1:] > 1.0] == anim.FAST)
+    assert play[-1] == pytest.approx(real.max() + (t[-1] - real.max()) / anim.FAST, abs=0.02)
+    assert play[-1] < 0.2 * t[-1]                     # about 1 s for the 6 s run
+    # Falls: real time through the fall, fast while it lies on the floor.
+    fall = st.stop_run()
+    d = anim.animation_data(fall)
+    t, play, speed = np.array(d["t"]), np.array(d["play"]), np.array(d["speed"])
+    prm = twin.corrected_params()
+    top_speed = (np.abs(np.diff(fall.position)) + (prm.l + prm.H / 2) * np.abs(np.diff(np.radians(fall.tilt))))
+    top_speed /= np.diff(fall.t)
+    lands = fall.t[np.flatnonzero(top_speed >= anim.STILL_SPEED)[-1] + 1]   # the last motion, on the floor
+    assert 2.0 < lands < t[-1] - 1.0 and fall.fell
+    assert np.all(speed[(t > 2.0) & (t <= lands)] == 1), "the fall plays in real time"
+    assert np.all(speed[t > lands + anim.HOLD + 0.05] == anim.FAST), "lying still plays fast"
+    assert play[-1] < 0.5 * t[-1]
+    # Moves for the whole run: real time, whole.
+    whole = runs["not upright"]
+    d = anim.animation_data(whole)
+    assert set(d["speed"]) == {1} and d["play"][-1] == pytest.approx(d["t"][-1], abs=1e-3)
+    html = anim.animation_html(settles_early)
+    assert f"{anim.FAST} times faster while it stands still" in html
+    assert "times faster" not in anim.animation_html(whole)
+
+
+def test_animation_button_says_what_a_click_does_after_any_scrub(chromium, runs):
+    browser = chromium.require()
+    page = browser.new_page(viewport={"width": 600, "height": 560})
+    errors: list[str] = []
+    page.on("pageerror", lambda e: errors.append(str(e)))
+    try:
+        page.set_content("<!doctype html><meta charset='utf-8'><body>" + anim.animation_html(runs["fell"])
+                         + "</body>")
+        uid = page.eval_on_selector(".coursekit-twin-animation", "e => e.id")
+        last = int(page.get_attribute(f"#{uid}-slider", "max"))
+        state = lambda: (page.text_content(f"#{uid}-play"),  # noqa: E731
+                         page.eval_on_selector(f"#{uid}", "e => e.dataset.state"))
+        until = ("([id, s]) => document.getElementById(id).dataset.state === s"
+                 " && document.getElementById(id + '-play').textContent.endsWith(s)")
+
+        def scrub(k: int) -> None:
+            page.fill(f"#{uid}-slider", str(k))
+            page.dispatch_event(f"#{uid}-slider", "input")
+
+        assert state() == ("\u25b6 play", "play")
+        page.click(f"#{uid}-play")
+        page.wait_for_function(until, arg=[uid, "replay"])          # played to the end
+        assert page.eval_on_selector(f"#{uid}", "e => +e.dataset.frame") == last
+        scrub(2)                                                     # back from the end: play, not replay
+        assert state() == ("\u25b6 play", "play")
+        scrub(last)
+        assert state() == ("\u25b6 replay", "replay")
+        scrub(0)
+        assert state() == ("\u25b6 play", "play")
+        # Clicks and scrubs within one task, so that no frame of the animation runs in between.
+        act = ("([id, steps]) => { const b = document.getElementById(id + '-play'),"
+               " s = document.getElementById(id + '-slider'), out = [];"
+               " for (const k of steps) { if (k === 'click') b.click();"
+               " else { s.value = k; s.dispatchEvent(new Event('input')); }"
+               " out.push([b.textContent, document.getElementById(id).dataset.state]); } return out; }")
+        assert page.evaluate(act, [uid, ["click", "3", "click", str(last), "1", "click", "click"]]) == [
+            ["\u275a\u275a pause", "pause"],          # playing
+            ["\u275a\u275a pause", "pause"],          # a scrub while playing goes on playing
+            ["\u25b6 play", "play"],                   # paused
+            ["\u25b6 replay", "replay"],               # scrubbed to the end
+            ["\u25b6 play", "play"],                   # and back
+            ["\u275a\u275a pause", "pause"],
+            ["\u25b6 play", "play"]]
+        page.evaluate(act, [uid, [str(last), "click"]])              # replay from the end
+        page.wait_for_function(until, arg=[uid, "replay"])
+        assert page.eval_on_selector(f"#{uid}", "e => +e.dataset.frame") == last
+    finally:
+        page.close()
+    assert not errors
 
 
 # ------------------------------------------------------------------ the live explorer

@@ -5,7 +5,9 @@
 * :func:`limit_cycle_figure`: the Fig. 43 release's residual oscillation per micro-step mode, with
   the listing's integer timer and with an exact one, beside the accelerometer's one-LSB tilt.
 
-Figures are matplotlib (imported when drawn) and are returned, not shown.
+Figures are matplotlib (imported when drawn) and are returned, not shown; they are
+:data:`~coursekit.views.figures.style.WIDTH_IN` wide, their texts at least
+:data:`~coursekit.views.figures.style.MIN_FONT_PT`, their legends below the axes.
 """
 
 from __future__ import annotations
@@ -18,6 +20,7 @@ from typing import Any
 import numpy as np
 
 from coursekit.studies.firmware_limits import COMMAND_LIMIT, WINDUP_CASE, LimitCycle, PlainRun, WindupRun
+from coursekit.views.figures import style
 
 __all__ = ["limit_cycle_figure", "windup_figure"]
 
@@ -44,7 +47,8 @@ def windup_figure(runs: Mapping[str, WindupRun], plain: Mapping[str, PlainRun] |
     if t_max <= 0 or not math.isfinite(t_max):
         raise ValueError(f"t_max must be a positive number of seconds, got {t_max!r}")
     plt = _plt()
-    fig, (ax_t, ax_i) = plt.subplots(2, 1, figsize=(10.0, 6.4), sharex=True, constrained_layout=True)
+    fs = style.MIN_FONT_PT
+    fig, (ax_t, ax_i) = plt.subplots(2, 1, figsize=(style.WIDTH_IN, 7.0), sharex=True, layout="constrained")
     for name, r in runs.items():
         colour, label = _STYLE[name]
         lw = 3.2 if name == "listing" else 1.6          # drawn wide: the others lie on it
@@ -58,22 +62,25 @@ def windup_figure(runs: Mapping[str, WindupRun], plain: Mapping[str, PlainRun] |
         ax_t.plot([], [], color="0.3", lw=1.0, ls="--", label="same loop, plain linear simulation")
     for sign in (1, -1):
         ax_i.axhline(sign * COMMAND_LIMIT, color="0.5", lw=0.8, ls=":")
-    ax_i.text(0.98 * t_max, COMMAND_LIMIT, f"output clamp ±{COMMAND_LIMIT:.0f}", fontsize=9, va="bottom",
-              ha="right", color="0.3")
+    ax_i.annotate(f"output clamp ±{COMMAND_LIMIT:.0f}", (0.99, COMMAND_LIMIT), xycoords=("axes fraction", "data"),
+                  xytext=(0, 3), textcoords="offset points", fontsize=fs, va="bottom", ha="right", color="0.3",
+                  bbox=dict(fc="white", ec="none", pad=1.0, alpha=0.9), zorder=6)
     ax_t.axhline(0.0, color="0.6", lw=0.6)
     ax_t.set_ylim(-45.0, 80.0)
     ax_i.set_ylim(-2800.0, 2800.0)
-    ax_t.set_ylabel("tilt (deg)", fontsize=10)
-    ax_i.set_ylabel("integrator I (speed units)", fontsize=10)
-    ax_i.set_xlabel("time after release (s)", fontsize=10)
+    ax_t.set_ylabel("tilt (deg)", fontsize=fs)
+    ax_i.set_ylabel("integrator I (speed units)", fontsize=fs)
+    ax_i.set_xlabel("time after release (s)", fontsize=fs)
     ax_i.set_xlim(0.0, t_max)
-    ax_t.legend(fontsize=9, loc="upper left", bbox_to_anchor=(1.01, 1.0), framealpha=0.95)
+    handles, labels = ax_t.get_legend_handles_labels()
+    fig.legend(handles, labels, loc="outside lower center", fontsize=fs, ncols=1, frameon=False)
     for ax in (ax_t, ax_i):
-        ax.tick_params(labelsize=9)
+        ax.tick_params(labelsize=fs)
         ax.grid(alpha=0.3)
     case = WINDUP_CASE
-    ax_t.set_title(f"Released from {case['tilt']:g} deg, 1/{case['microstep']} step, engaging up to "
-                   f"{case['engage_angle']:g} deg", fontsize=10)
+    ax_t.set_title(f"Released from {case['tilt']:g} deg, 1/{case['microstep']} step,\nengaging up to "
+                   f"{case['engage_angle']:g} deg", fontsize=fs)
+    ax_i.set_title("the PID's integrator", fontsize=fs, loc="left")
     return fig
 
 
@@ -84,18 +91,19 @@ def limit_cycle_figure(cycles: Sequence[LimitCycle], lsb_tilt: float) -> Any:
     if not (lsb_tilt > 0 and math.isfinite(lsb_tilt)):
         raise ValueError(f"lsb_tilt must be a positive number of degrees, got {lsb_tilt!r}")
     plt = _plt()
-    fig, ax = plt.subplots(figsize=(8.0, 4.2), constrained_layout=True)
+    fs = style.MIN_FONT_PT
+    fig, ax = plt.subplots(figsize=(style.WIDTH_IN, 4.2), layout="constrained")
     x = np.arange(len(cycles))
     w = 0.38
     ax.bar(x - w / 2, [c.oscillation for c in cycles], w, color="#d62728", label="the listing's integer timer")
     ax.bar(x + w / 2, [c.oscillation_exact for c in cycles], w, color="#2ca02c", label="an exact timer")
     ax.axhline(lsb_tilt, color="0.3", lw=1.0, ls="--", label="tilt of one accelerometer LSB")
     ax.set_yscale("log")
-    ax.set_xticks(x, [("full" if c.microstep == 1 else f"1/{c.microstep}") + " step" for c in cycles], fontsize=9)
-    ax.set_ylabel("residual oscillation, last 2 s (deg p-p)", fontsize=10)
+    ax.set_xticks(x, [("full" if c.microstep == 1 else f"1/{c.microstep}") + " step" for c in cycles], fontsize=fs)
+    ax.set_ylabel("residual oscillation,\nlast 2 s (deg p-p)", fontsize=fs)
     ax.set_ylim(1e-4, 1.0)
-    ax.tick_params(labelsize=9)
+    ax.tick_params(labelsize=fs)
     ax.grid(alpha=0.3, axis="y")
-    ax.legend(fontsize=9, loc="upper right", framealpha=0.95)
-    ax.set_title("Released from 3 deg, speed loop off", fontsize=10)
+    fig.legend(loc="outside lower center", fontsize=fs, ncols=1, frameon=False)
+    ax.set_title("Released from 3 deg, speed loop off", fontsize=fs)
     return fig
