@@ -200,3 +200,43 @@ def test_a_sample_counts_only_the_pulses_of_an_enabled_driver() -> None:
     assert s.wheel_pulses(0) == 5 - 1 and s.ignored_pulses(0) == 2
     assert s.wheel_pulses(1) == 3 and s.ignored_pulses(1) == 0
     assert s.led == 1 and s.bursts == 4 and s.sensor_awake
+
+
+# ------------------------------------------------------------------------------ the cycle budget
+from coursekit.views.firmware_pil import budget  # noqa: E402
+
+#: Designs whose worst case is over half the period today (measured; see the closing note of
+#: issue 23): strict, so that a faster image turns the mark into a failure to remove.
+OVER_BUDGET = {"LQR": "its observer and gains take 26,006 cycles per tick in float32: 53.6 % of the period "
+                      "in the worst case"}
+
+
+@pytest.mark.parametrize("design", bl.DESIGNS)
+def test_the_worst_case_cycle_budget_is_under_half_the_period(design: str, work: Path, exe: Path,
+                                                              request: pytest.FixtureRequest) -> None:
+    if design in OVER_BUDGET:
+        request.applymarker(pytest.mark.xfail(strict=True, reason=OVER_BUDGET[design]))
+    microstep = bl.RECOMMENDED[1]
+    source = render_firmware(bl.law_for(design, microstep), bl.options_for(design))
+    report = fb.build_for_board(source, work / "budget" / design.replace(" ", "_"), cache_dir=work / "objects")
+    assert report.ok, report.log
+    b = budget.budget(report.elf, exe, HARDWARE)
+    shares = b.shares
+    print(f"\n{design}: " + ", ".join(f"{k} {100 * v:.1f} %" for k, v in shares.items()))
+    # the sensor read: 156 bit periods at the 400 kHz the firmware sets (TWBR 12); simavr's is faster
+    assert b.read_bus == pytest.approx(budget.READ_BITS * 40)
+    assert 0 < b.read_simulated < b.read_bus
+    # a step interrupt is tens of cycles, the control computation thousands
+    assert 30 < b.step_isr < 400 and b.control > 5_000
+    assert shares["total"] == pytest.approx(sum(v for k, v in shares.items() if k != "total"))
+    assert shares["total"] < 0.5, f"{design}: {100 * shares['total']:.1f} % of the period in the worst case"
+
+
+def test_the_budget_refuses_what_it_cannot_count(released: pil.PilRun) -> None:
+    with pytest.raises(ValueError, match="twbr"):
+        budget.bus_hz(300, 0)
+    assert budget.bus_hz(12, 0) == pytest.approx(400_000)
+    assert budget.bus_hz(12, 1) == pytest.approx(pil.CLOCK_HZ / (16 + 2 * 12 * 4))
+    assert budget.max_step_rate() == pytest.approx(2e6 / 267, rel=1e-9)     # OCR 266 at MAX_SPEED
+    with pytest.raises(ValueError, match="profile"):
+        budget.from_run(released)                                           # not profiled

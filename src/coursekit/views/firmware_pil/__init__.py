@@ -48,8 +48,8 @@ from coursekit.sim.imu import ImuModel, specific_force
 from coursekit.sim.twin import FALLEN, Hardware, Scenario, corrected_params
 from coursekit.sources import cintra2021 as src
 
-__all__ = ["CLOCK_HZ", "FORWARD_DIR_LEVEL", "HARNESS_SOURCE", "Comparison", "Harness", "PilRun", "Sample",
-           "build_harness", "compare", "full_scale_divisors", "run", "simavr_missing"]
+__all__ = ["CLOCK_HZ", "FORWARD_DIR_LEVEL", "HARNESS_SOURCE", "Comparison", "Harness", "PilRun", "Profile", "Sample",
+           "build_harness", "compare", "full_scale_divisors", "run", "simavr_missing", "symbol_range"]
 
 HARNESS_SOURCE = Path(__file__).with_name("harness.c")
 #: The board's clock (the thesis's Table 5: 16 MHz).
@@ -61,6 +61,8 @@ FORWARD_DIR_LEVEL = (0, 1)
 #: thesis gives no track, and the heading is only read for its sign and size.
 TRACK = src.TABLE3_CHASSIS_WIDTH.value
 _SIMAVR_HEADER = Path("/usr/include/simavr/sim_avr.h")
+#: The ATmega32U4's TWI bit rate and status registers (data-space addresses).
+TWBR, TWSR = 0xB8, 0xB9
 
 
 def simavr_missing() -> str | None:
@@ -132,15 +134,62 @@ class Sample:
         return self.pulses[motor][0][1] + self.pulses[motor][1][1]
 
 
+def symbol_range(elf: str | Path, name: str) -> tuple[int, int]:
+    """The byte addresses ``[start, end)`` of function ``name`` in ``elf`` (avr-nm's symbol table)."""
+    nm = shutil.which("avr-nm")
+    if nm is None:
+        raise RuntimeError("avr-nm not found (Debian: binutils-avr, with gcc-avr)")
+    out = subprocess.run([nm, "-S", str(elf)], capture_output=True, text=True, check=True).stdout
+    for line in out.splitlines():
+        parts = line.split()
+        if len(parts) == 4 and parts[3] == name and parts[2] in ("T", "t"):
+            start, size = int(parts[0], 16), int(parts[1], 16)
+            return start, start + size
+    raise ValueError(f"name: no function {name!r} in {elf}")
+
+
+@dataclass(frozen=True)
+class Profile:
+    """Where the cycles went between two ``profile`` commands (harness.c says how they are counted):
+    the sensor reads' bus time (START of the pointer write to STOP), the control computation
+    (the read's STOP to loop()'s first call of ``micros()``), the step timers' interrupts (with the
+    longest single one), and every other interrupt (timer 0's for ``millis()``, the TWI's, USB's)."""
+
+    cycles: int
+    reads: int
+    read_max: int
+    read_sum: int
+    controls: int
+    control_max: int
+    control_sum: int
+    step_isr_cycles: int
+    step_isr_entries: int
+    step_isr_max: int
+    other_isr_cycles: int
+
+    @classmethod
+    def parse(cls, line: str) -> Profile:
+        parts = line.split()
+        if len(parts) != 12 or parts[0] != "profile":
+            raise RuntimeError(f"the PIL harness answered {line!r}")
+        return cls(*(int(p) for p in parts[1:]))
+
+
 class Harness:
     """The harness as a subprocess: ``with Harness(elf, exe) as h: h.tick(...)``."""
 
-    def __init__(self, elf: str | Path, exe: str | Path, *, startup_cycles: int = 0, absent: bool = False) -> None:
+    def __init__(self, elf: str | Path, exe: str | Path, *, startup_cycles: int = 0, absent: bool = False,
+                 wait_pc: tuple[int, int] | None = None) -> None:
         elf = Path(elf)
         if not elf.is_file():
             raise ValueError(f"elf must be a firmware image file, got {str(elf)!r}")
         validators.integer("startup_cycles", startup_cycles, 0)
         args = [str(exe), str(elf), "--startup-cycles", str(startup_cycles)] + (["--absent"] if absent else [])
+        if wait_pc is not None:
+            lo, hi = wait_pc
+            if not 0 <= lo < hi:
+                raise ValueError(f"wait_pc must be (start, end) byte addresses, got {wait_pc!r}")
+            args += ["--wait-pc", f"{lo:x}:{hi:x}"]
         self._proc = subprocess.Popen(args, stdin=subprocess.PIPE, stdout=subprocess.PIPE, stderr=subprocess.PIPE,
                                       text=True, bufsize=1)
         while True:                                 # simavr's loader prints its own lines first
@@ -171,6 +220,18 @@ class Harness:
         answer = self._ask("imu " + " ".join(str(int(w)) for w in words))
         if answer != "ok":
             raise RuntimeError(f"the PIL harness refused the IMU words: {answer}")
+
+    def profile(self) -> Profile:
+        """Where the cycles went since the last call (the first: since the start)."""
+        return Profile.parse(self._ask("profile"))
+
+    def data(self, address: int) -> int:
+        """One byte of the data space (an I/O register), e.g. TWBR at 0xB8."""
+        validators.integer("address", address, 0)
+        answer = self._ask(f"data {address}").split()
+        if answer[0] != "data":
+            raise ValueError(f"address: the harness answered {' '.join(answer)!r} for {address:#x}")
+        return int(answer[1])
 
     def registers(self) -> bytes:
         """The MPU-6050's register file as the firmware left it (128 bytes)."""
@@ -221,6 +282,8 @@ class PilRun:
     reason: str
     registers: bytes = b""
     samples: list[Sample] = field(default_factory=list, repr=False)
+    profile: Profile | None = None
+    twi: tuple[int, int] = (0, 0)        # TWBR and TWSR as the firmware left them
 
     @property
     def upright(self) -> bool:
@@ -253,12 +316,13 @@ def _words(imu: ImuModel, heading_rate: float, divisors: tuple[int, int]) -> tup
 
 def run(elf: str | Path, scenario: Scenario, hardware: Hardware = Hardware(), *, exe: str | Path,
         body: Body | None = None, startup_cycles: int = 0, absent: bool = False,
-        boot_timeout_s: float = 2.0) -> PilRun:
+        boot_timeout_s: float = 2.0, profile: bool = False) -> PilRun:
     """Run the firmware image ``elf`` on the twin's body for ``scenario`` (see the module docstring).
 
     The robot is held still at ``scenario.initial_tilt`` while the firmware boots, and let go at
     ``setup()``'s sensor read; the run ends after ``scenario.duration`` s, when the chassis lies on
-    the floor, or when the firmware reads no sensor for three loop periods (a stuck loop)."""
+    the floor, or when the firmware reads no sensor for three loop periods (a stuck loop). With
+    ``profile``, the run also counts where the cycles went after setup() (:class:`Profile`)."""
     if not isinstance(scenario, Scenario):
         raise ValueError(f"scenario must be a Scenario, got {type(scenario).__name__}")
     if not isinstance(hardware, Hardware):
@@ -279,9 +343,12 @@ def run(elf: str | Path, scenario: Scenario, hardware: Hardware = Hardware(), *,
     rec: dict[str, list[Any]] = {k: [] for k in ("t", "tilt", "rate", "heading", "x", "wheel", "en", "led",
                                                   "ign", "period", "raw")}
     samples: list[Sample] = []
-    with Harness(elf, exe, startup_cycles=startup_cycles, absent=absent) as h:
+    wait_pc = symbol_range(elf, "micros") if profile else None
+    with Harness(elf, exe, startup_cycles=startup_cycles, absent=absent, wait_pc=wait_pc) as h:
         first = h.tick(int(boot_timeout_s * CLOCK_HZ))           # setup()'s read: the robot is let go
         samples.append(first)
+        if profile:
+            h.profile()                                           # count from here on
         if first.reason != "sample":
             return PilRun(*(np.zeros(0) for _ in range(11)), fell=False, setup_cycle=first.cycle,
                           reason=f"no sensor read during boot ({first.reason})", registers=h.registers(),
@@ -337,10 +404,13 @@ def run(elf: str | Path, scenario: Scenario, hardware: Hardware = Hardware(), *,
             if t >= scenario.duration - 0.5 * T:
                 break
         registers = h.registers()
+        counted = h.profile() if profile else None
+        twi = (h.data(TWBR), h.data(TWSR))
     a = {k: np.asarray(v) for k, v in rec.items()}
     return PilRun(a["t"], a["tilt"], a["rate"], a["heading"], a["x"], a["wheel"].reshape(-1, 2),
                   a["en"].reshape(-1, 2).astype(bool), a["led"].astype(bool), a["ign"].reshape(-1, 2),
-                  a["period"], a["raw"].reshape(-1, 3), fell, setup_cycle, reason, registers, samples)
+                  a["period"], a["raw"].reshape(-1, 3), fell, setup_cycle, reason, registers, samples,
+                  counted, twi)
 
 
 #: How closely the image must follow the Python twin, degrees of tilt, tick by tick: the worst

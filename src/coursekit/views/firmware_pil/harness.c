@@ -14,8 +14,18 @@
  *                "tick <reason> <cycle> <pulses...> <pins...> <counters...>" (see report()).
  *   imu v0 .. v6 the seven 16-bit sensor words (ax ay az temp gx gy gz) the next reads return.
  *   regs         prints the register file (128 bytes, hex) as written by the firmware.
+ *   data ADDR    prints one byte of the data space (an I/O register: TWBR is 0xB8 on the 32U4).
+ *   profile      prints where the cycles went since the last profile (see print_profile()), and
+ *                starts a new count.
  *   quit
  * Options: harness ELF [--startup-cycles N] [--absent] [--mcu NAME] [--frequency HZ]
+ *          [--wait-pc LO:HI] (byte addresses of micros(), where loop() waits for its period)
+ *          [--step-vectors A,B] (the step timers' compare vectors: 17 and 32 on the 32U4)
+ *
+ * The profile. Each instruction's cycles go to the interrupt running (simavr's stack of running
+ * vectors), else to the phase of loop(): from the STOP of a sensor burst read to the first entry
+ * into micros() is the control computation; micros() and the wait around it are not counted; the
+ * sensor read is timed from the START of its pointer write to its STOP (bus time, whatever runs).
  */
 #include <stdint.h>
 #include <stdio.h>
@@ -52,6 +62,16 @@ static volatile int sample_started = 0;
 static long pulses[2][2][2];          /* [motor][dir level][enable level] */
 static int dir_level[2], enable_level[2], led_level;
 static long bursts = 0, whoami_reads = 0, register_writes = 0, naks = 0;
+/* the profile */
+static uint32_t wait_lo = 0, wait_hi = 0;
+static int step_vector[2] = {17, 32};
+enum { PHASE_OTHER, PHASE_CONTROL };
+static int phase = PHASE_OTHER;
+static uint64_t control_cycles = 0, control_max = 0, control_sum = 0, control_count = 0;
+static uint64_t read_start = 0, read_max = 0, read_sum = 0, read_count = 0;
+static uint64_t step_isr_cycles = 0, other_isr_cycles = 0, profile_start = 0, step_isr_max = 0, step_isr_this = 0;
+static long step_isr_entries = 0;
+static uint64_t transaction_start = 0;
 
 static void reset_registers(void) {
     memset(regs, 0, sizeof regs);
@@ -84,16 +104,24 @@ static void twi_hook(avr_irq_t *irq, uint32_t value, void *param) {
     avr_twi_msg_irq_t v;
     v.u.v = value;
     if (v.u.twi.msg & TWI_COND_STOP) {
-        if (reading_burst && burst_bytes >= N_SENSOR_BYTES) bursts++;
+        if (reading_burst && burst_bytes >= N_SENSOR_BYTES) {
+            bursts++;
+            const uint64_t d = avr->cycle - read_start;
+            read_sum += d; read_count++;
+            if (d > read_max) read_max = d;
+            phase = PHASE_CONTROL; control_cycles = 0;            /* ck_loop() runs next */
+        }
         selected = 0; reading_burst = 0;
     }
     if (v.u.twi.msg & TWI_COND_START) {
+        if (!(v.u.twi.addr & 1)) transaction_start = avr->cycle;  /* a write: maybe the pointer's */
         selected = 0; written = 0;
         if (!absent && (v.u.twi.addr >> 1) == MPU_ADDRESS) {
             selected = v.u.twi.addr;
             avr_raise_irq(mpu_irq + TWI_IRQ_INPUT, avr_twi_irq_msg(TWI_COND_ACK, selected, 1));
             if ((v.u.twi.addr & 1) && pointer == REG_SENSORS) {   /* a read from ACCEL_XOUT_H: a sample */
                 reading_burst = 1; burst_bytes = 0; sample_started = 1;
+                read_start = transaction_start;
             }
         } else if ((v.u.twi.addr >> 1) == MPU_ADDRESS) {
             naks++;
@@ -140,6 +168,64 @@ static void report(const char *reason) {
     memset(pulses, 0, sizeof pulses);
 }
 
+static void print_profile(void) {
+    /* profile CYCLES READS READ_MAX READ_SUM CONTROLS CONTROL_MAX CONTROL_SUM STEP_ISR_CYCLES
+     *         STEP_ISR_ENTRIES STEP_ISR_MAX OTHER_ISR_CYCLES */
+    printf("profile %llu %llu %llu %llu %llu %llu %llu %llu %ld %llu %llu\n",
+           (unsigned long long)(avr->cycle - profile_start), (unsigned long long)read_count,
+           (unsigned long long)read_max, (unsigned long long)read_sum, (unsigned long long)control_count,
+           (unsigned long long)control_max, (unsigned long long)control_sum, (unsigned long long)step_isr_cycles,
+           step_isr_entries, (unsigned long long)step_isr_max, (unsigned long long)other_isr_cycles);
+    fflush(stdout);
+    profile_start = avr->cycle;
+    read_max = read_sum = read_count = control_max = control_sum = control_count = 0;
+    step_isr_cycles = other_isr_cycles = step_isr_max = 0;
+    step_isr_entries = 0;
+}
+
+/* One instruction (or one interrupt entry), its cycles counted where they belong. */
+static int run_one(void) {
+    const uint64_t c0 = avr->cycle;
+    const uint8_t depth = avr->interrupts.running_ptr;
+    const int vector = depth ? avr->interrupts.running[depth - 1]->vector : -1;
+    const uint32_t pc = avr->pc;
+    const int state = avr_run(avr);
+    const uint64_t d = avr->cycle - c0;
+    const uint8_t after = avr->interrupts.running_ptr;
+    /* a RETI and the next interrupt's entry can fall in one avr_run(): the stack's depth is then
+     * unchanged but its top is another vector */
+    const int now = after ? avr->interrupts.running[after - 1]->vector : -1;
+    const int left = depth && (after < depth || now != vector);
+    const int is_step = vector == step_vector[0] || vector == step_vector[1];
+    if (depth) {
+        if (is_step) {
+            step_isr_cycles += d; step_isr_this += d;
+            if (left) {                                            /* its RETI */
+                if (step_isr_this > step_isr_max) step_isr_max = step_isr_this;
+                step_isr_this = 0;
+            }
+        } else {
+            other_isr_cycles += d;
+        }
+        if (left && after >= depth && (now == step_vector[0] || now == step_vector[1])) {
+            step_isr_entries++; step_isr_this = 0;                 /* straight into a step interrupt */
+        }
+    } else if (after > depth) {                                   /* an interrupt was entered */
+        const int v = avr->interrupts.running[after - 1]->vector;
+        if (v == step_vector[0] || v == step_vector[1]) { step_isr_entries++; step_isr_cycles += d; step_isr_this = d; }
+        else other_isr_cycles += d;
+    } else if (phase == PHASE_CONTROL) {
+        if (wait_hi && pc >= wait_lo && pc < wait_hi) {           /* loop() waits for its period */
+            phase = PHASE_OTHER;
+            control_sum += control_cycles; control_count++;
+            if (control_cycles > control_max) control_max = control_cycles;
+        } else {
+            control_cycles += d;
+        }
+    }
+    return state;
+}
+
 int main(int argc, char **argv) {
     const char *mcu = "atmega32u4";
     uint32_t frequency = 16000000;
@@ -149,6 +235,16 @@ int main(int argc, char **argv) {
         else if (!strcmp(argv[i], "--absent")) absent = 1;
         else if (!strcmp(argv[i], "--mcu") && i + 1 < argc) mcu = argv[++i];
         else if (!strcmp(argv[i], "--frequency") && i + 1 < argc) frequency = (uint32_t)strtoul(argv[++i], NULL, 10);
+        else if (!strcmp(argv[i], "--wait-pc") && i + 1 < argc) {
+            if (sscanf(argv[++i], "%x:%x", &wait_lo, &wait_hi) != 2 || wait_hi <= wait_lo) {
+                fprintf(stderr, "harness: --wait-pc takes LO:HI in hex\n"); return 2;
+            }
+        }
+        else if (!strcmp(argv[i], "--step-vectors") && i + 1 < argc) {
+            if (sscanf(argv[++i], "%d,%d", &step_vector[0], &step_vector[1]) != 2) {
+                fprintf(stderr, "harness: --step-vectors takes A,B\n"); return 2;
+            }
+        }
         else { fprintf(stderr, "harness: unknown option %s\n", argv[i]); return 2; }
     }
     elf_firmware_t firmware;
@@ -184,7 +280,7 @@ int main(int argc, char **argv) {
             const uint64_t limit = avr->cycle + strtoull(line + 4, NULL, 10);
             sample_started = 0;
             while (!sample_started && avr->cycle < limit && state != cpu_Done && state != cpu_Crashed)
-                state = avr_run(avr);
+                state = run_one();
             report(sample_started ? "sample" : state == cpu_Crashed ? "crashed" : state == cpu_Done ? "done" : "timeout");
         } else if (!strncmp(line, "imu", 3)) {
             int v[7];
@@ -200,6 +296,12 @@ int main(int argc, char **argv) {
             printf("regs");
             for (int i = 0; i < 128; i++) printf(" %02x", regs[i]);
             printf("\n"); fflush(stdout);
+        } else if (!strncmp(line, "data", 4)) {
+            const unsigned long addr = strtoul(line + 4, NULL, 0);
+            if (addr > avr->ramend) { printf("error data address\n"); fflush(stdout); continue; }
+            printf("data %u\n", avr->data[addr]); fflush(stdout);
+        } else if (!strncmp(line, "profile", 7)) {
+            print_profile();
         } else if (!strncmp(line, "quit", 4)) {
             break;
         } else {
