@@ -1,5 +1,6 @@
 """The block diagrams (coursekit.views.figures.block_diagrams): each draws the expected blocks and signal
-labels, and each connection runs from its source element's edge into its target element (direction)."""
+labels, each connection runs from its source element's edge into its target element (direction), and each
+diagram, as its chapter draws it, is legible on a phone and free of collisions (figure_log's rules)."""
 
 from __future__ import annotations
 
@@ -12,7 +13,10 @@ import numpy as np  # noqa: E402
 import pytest  # noqa: E402
 from matplotlib.figure import Figure  # noqa: E402
 
+from coursekit.design.discretization import THESIS_SAMPLE_TIME  # noqa: E402
+from coursekit.views.figure_log import figure_problems, measure  # noqa: E402
 from coursekit.views.figures import block_diagrams as bd  # noqa: E402
+from coursekit.views.figures import style  # noqa: E402
 
 EXPECTED = {
     "continuous": (
@@ -29,8 +33,9 @@ EXPECTED = {
     "cascade": (
         bd.firmware_cascade,
         {"speed PID\nspeed_pid", "stability PID\nstability_pid", "setSpeedMotor\n$\\pm$MAX_ACCEL", "stepper\nmotors",
-         "IMU\nMPU-6050", "complementary\nfilter, Eq. (103)", "throttle", "target_angle", "control_output",
-         "speed_motor", "estimated_speed", "current_angle", r"$\hat\theta_p$", "ay, az, gx"},
+         "IMU\nMPU-6050", "complementary\nfilter, Eq. (103)\ncompute_angle", "throttle", "target_angle",
+         "control_output", "speed_motor", "estimated_speed", "speed_filtered", "current_angle", r"$\hat\theta_p$",
+         "ay, az, gx"},
         {"throttle->speed error", "speed error->speed PID", "speed PID->angle error", "angle error->stability PID",
          "stability PID->setSpeedMotor", "setSpeedMotor->steppers", "steppers->body", "body->IMU",
          "IMU->complementary filter", "complementary filter->angle error", "angle branch->speed estimate",
@@ -101,10 +106,12 @@ def _close_figures():
 
 @pytest.mark.parametrize("name", list(EXPECTED))
 def test_diagram_draws_its_blocks_and_signal_labels(name):
+    """Every label is drawn (a label may be broken over lines to fit the width: compared with its
+    line breaks as spaces; a block's text keeps its own)."""
     make, labels, _ = EXPECTED[name]
     fig = make()
     assert isinstance(fig, Figure)
-    drawn = set(bd.texts(fig))
+    drawn = set(bd.texts(fig)) | {t.replace("\n", " ") for t in bd.texts(fig)}
     assert labels <= drawn, f"missing: {labels - drawn}"
 
 
@@ -226,3 +233,55 @@ def test_linearized_plant_names_the_small_angle_rules_between_the_two_models():
     assert step.xy[1] < step.xyann[1]
     g_text = _block_texts(fig)["G"]
     assert r"(\mathbb{A} + \mathbb{E})" in g_text and r"-(\mathbb{C} + \mathbb{D})" in g_text
+
+
+#: Each diagram as its chapter's notebook draws it (the cell's own call).
+CHAPTER_CALLS = {
+    "03 linearized_plant": bd.linearized_plant,
+    "04/05 continuous_loop": bd.continuous_loop,
+    "06 sampled_loop": lambda: bd.sampled_loop(THESIS_SAMPLE_TIME),
+    "06 sampled_loop, no T": bd.sampled_loop,
+    "07 firmware_cascade": bd.firmware_cascade,
+    "08/12 propeller_state_feedback_loop": bd.propeller_state_feedback_loop,
+    "09 state_feedback_loop, observer": lambda: bd.state_feedback_loop(
+        gain_caption="state feedback", estimator="observer", estimator_caption=r"$\hat x$ from $y$ and $u$",
+        measured=("$y$", "tilt,\nstep count")),
+    "10 state_feedback_loop": bd.state_feedback_loop,
+    "12 propeller_loop": bd.propeller_loop,
+}
+
+
+@pytest.mark.parametrize("name", list(CHAPTER_CALLS))
+def test_diagram_is_legible_on_a_phone_without_collisions(name):
+    """At style.WIDTH_IN, with no text under style.MIN_FONT_PT: no text under 9 CSS px on a phone
+    or a laptop, no text over a text, a box's outline, an arrow or a line (figure_log.RULES)."""
+    fig = CHAPTER_CALLS[name]()
+    record = measure(fig)
+    assert figure_problems(record) == []
+    assert fig.get_size_inches()[0] == pytest.approx(style.WIDTH_IN)
+    assert record.natural_px[0] <= round((style.WIDTH_IN + 0.25) * fig.dpi)
+    assert record.min_font_px >= style.MIN_FONT_PT * fig.dpi / 72 - 1e-9
+
+
+def test_cascade_keeps_the_signs_and_the_feedback_sides():
+    """The speed error is throttle minus the filtered speed, the angle error target_angle minus the tilt
+    estimate; each feedback enters its junction from the side, the set-point from above."""
+    fig = bd.firmware_cascade()
+    (ax,) = fig.axes
+    signs = {t.get_gid(): t.get_text() for t in ax.texts if (t.get_gid() or "").startswith("sign:")}
+    assert signs == {"sign:speed error:top": "+", "sign:speed error:right": "\u2212",
+                     "sign:angle error:top": "+", "sign:angle error:right": "\u2212"}
+    conns = {a.get_gid(): a for a in bd.connections(fig)}
+    for fb in ("speed filter->speed error", "complementary filter->angle error"):
+        assert conns[fb].xyann[0] > conns[fb].xy[0], f"{fb} does not enter from the right"
+    for sp in ("throttle->speed error", "speed PID->angle error"):
+        assert conns[sp].xyann[1] > conns[sp].xy[1], f"{sp} does not enter from above"
+    # the Arduino's box holds the controller and the filters, not the steppers, the body or the IMU
+    (box,) = [p for p in ax.patches if p.get_gid() == "region"]
+    y0, y1 = box.get_y(), box.get_y() + box.get_height()
+    elements = _elements(fig)
+    for name in ("speed PID", "stability PID", "setSpeedMotor", "complementary filter", "speed estimate",
+                 "speed filter"):
+        assert y0 < elements[name][1][1] < y1, name
+    for name in ("steppers", "body", "IMU"):
+        assert not y0 < elements[name][1][1] < y1, name

@@ -33,13 +33,24 @@ with gid ``"block:<name>"``, a junction ``"sum:<name>"``, a point ``"point:<name
 a connection is one :class:`matplotlib.text.Annotation` (its ``arrow_patch`` is the
 arrowhead) with gid ``"<from>-><to>"``, whose ``xy`` is the head; earlier segments
 of a routed connection are a :class:`~matplotlib.lines.Line2D` with the same gid.
+
+Every diagram is :data:`~coursekit.views.figures.style.WIDTH_IN` wide with every text at
+:data:`~coursekit.views.figures.style.MIN_FONT_PT` (issue 22): its one axes fills the figure
+and its data units are inches, so a layout places its elements, and measures its texts
+(:func:`_size`), in the units it is shown in. Where a row of blocks would not fit, the loop
+is drawn as a ring (:func:`sampled_loop`) or top to bottom (:func:`firmware_cascade`), and a
+long signal name breaks over two lines; ``tests/test_block_diagrams.py`` checks each one,
+as its chapter calls it, against :mod:`coursekit.views.figure_log`'s rules.
 """
 
 from __future__ import annotations
 
-from collections.abc import Sequence
-from dataclasses import dataclass
 from typing import Any
+
+from coursekit.views.figures import style
+from coursekit.views.figures.block_primitives import (_FONT, _GAP, _GREY, _LINE, _R, Node, _axes, _h, _region,
+                                                      _resize, _size, arrow, block, connections, point,
+                                                      summing_junction, texts)
 
 __all__ = [
     "Node",
@@ -58,124 +69,6 @@ __all__ = [
     "texts",
 ]
 
-_LINE = "0.15"
-_FONT = 10
-
-
-@dataclass(frozen=True)
-class Node:
-    """A drawn element's name, kind (``block``, ``sum`` or ``point``), centre and size (data units)."""
-
-    name: str
-    kind: str
-    x: float
-    y: float
-    w: float = 0.0
-    h: float = 0.0
-
-    def port(self, side: str) -> tuple[float, float]:
-        """The middle of the element's ``left``, ``right``, ``top`` or ``bottom`` edge."""
-        dx = {"left": -0.5, "right": 0.5}.get(side, 0.0) * self.w
-        dy = {"bottom": -0.5, "top": 0.5}.get(side, 0.0) * self.h
-        if side not in ("left", "right", "top", "bottom"):
-            raise ValueError(f"side must be left, right, top or bottom, got {side!r}")
-        return (self.x + dx, self.y + dy)
-
-
-def _axes(figsize: tuple[float, float], xlim: tuple[float, float], ylim: tuple[float, float]) -> Any:
-    import matplotlib.pyplot as plt
-
-    fig, ax = plt.subplots(figsize=figsize, layout="constrained")
-    ax.set_xlim(*xlim)
-    ax.set_ylim(*ylim)
-    ax.set_aspect("equal")
-    ax.axis("off")
-    return fig, ax
-
-
-def block(ax: Any, name: str, x: float, y: float, text: str, w: float = 1.2, h: float = 0.6,
-          caption: str | None = None, fontsize: float = _FONT, dashed: bool = False) -> Node:
-    """A rectangular block centred at ``(x, y)`` with ``text`` inside and an optional ``caption`` below."""
-    from matplotlib.patches import Rectangle
-
-    ax.add_patch(Rectangle((x - w / 2, y - h / 2), w, h, facecolor="white", edgecolor=_LINE, lw=1.2,
-                           linestyle="--" if dashed else "-", gid=f"block:{name}", zorder=2))
-    ax.text(x, y, text, ha="center", va="center", fontsize=fontsize, zorder=3, gid=f"text:{name}")
-    if caption:
-        ax.text(x, y - h / 2 - 0.08, caption, ha="center", va="top", fontsize=fontsize - 2,
-                color="0.35", zorder=3, gid=f"caption:{name}")
-    return Node(name, "block", x, y, w, h)
-
-
-def summing_junction(ax: Any, name: str, x: float, y: float, signs: dict[str, str],
-                     r: float = 0.17) -> Node:
-    """A summing junction (circle of radius ``r``) with a sign (``"+"`` or ``"-"``) at each input side."""
-    from matplotlib.patches import Circle
-
-    ax.add_patch(Circle((x, y), r, facecolor="white", edgecolor=_LINE, lw=1.2, gid=f"sum:{name}", zorder=2))
-    offsets = {"left": (-1.5, -1.0), "right": (1.5, -1.0), "top": (1.0, 1.5), "bottom": (1.1, -1.5)}
-    for side, sign in signs.items():
-        if sign not in ("+", "-"):
-            raise ValueError(f"signs: each sign must be '+' or '-', got {sign!r}")
-        dx, dy = offsets[side]
-        ax.text(x + dx * r, y + dy * r, "+" if sign == "+" else "\u2212", ha="center", va="center",
-                fontsize=_FONT, gid=f"sign:{name}:{side}")
-    return Node(name, "sum", x, y, 2 * r, 2 * r)
-
-
-def point(ax: Any, name: str, x: float, y: float, dot: bool = True) -> Node:
-    """A take-off point (a dot) or, with ``dot=False``, an input or output terminal."""
-    if dot:
-        ax.plot([x], [y], "o", color=_LINE, markersize=4, gid=f"point:{name}", zorder=4)
-    return Node(name, "point", x, y)
-
-
-def arrow(ax: Any, source: Node, target: Node, route: Sequence[tuple[float, float]],
-          label: str | None = None, word: str | None = None, at: int = 0,
-          side: str = "above") -> Any:
-    """A connection from ``source`` to ``target`` along ``route`` (the points, first and last included).
-
-    ``label`` (the signal's symbol) is written beside segment ``at`` of the route, on
-    ``side`` (``above``, ``below``, ``left``, ``right``), ``word`` (what the signal is)
-    on the other side. Returns the annotation that draws the head.
-    """
-    pts = [tuple(map(float, p)) for p in route]
-    if len(pts) < 2:
-        raise ValueError("route: a connection needs at least two points")
-    gid = f"{source.name}->{target.name}"
-    if len(pts) > 2:
-        xs, ys = zip(*pts[:-1])
-        ax.plot(xs, ys, color=_LINE, lw=1.2, gid=gid, zorder=1, solid_capstyle="butt")
-    head = ax.annotate("", xy=pts[-1], xytext=pts[-2], zorder=1,
-                       arrowprops=dict(arrowstyle="-|>", color=_LINE, lw=1.2, shrinkA=0, shrinkB=0,
-                                       mutation_scale=11))
-    head.set_gid(gid)
-    head.arrow_patch.set_gid(gid)
-    (x0, y0), (x1, y1) = pts[at], pts[at + 1]
-    mx, my = (x0 + x1) / 2, (y0 + y1) / 2
-    place = {"above": (0, 0.09, "center", "bottom"), "below": (0, -0.09, "center", "top"),
-             "left": (-0.09, 0, "right", "center"), "right": (0.09, 0, "left", "center")}
-    opposite = {"above": "below", "below": "above", "left": "right", "right": "left"}
-    for text, where, size in ((label, side, _FONT), (word, opposite[side] if label else side, _FONT - 2.5)):
-        if text:
-            dx, dy, ha, va = place[where]
-            ax.text(mx + dx, my + dy, text, ha=ha, va=va, fontsize=size, gid=f"signal:{gid}",
-                    color="0.35" if size < _FONT else "black")
-    return head
-
-
-def _h(a: Node, b: Node, a_side: str = "right", b_side: str = "left") -> list[tuple[float, float]]:
-    return [a.port(a_side), b.port(b_side)]
-
-
-def _region(ax: Any, x0: float, y0: float, x1: float, y1: float, text: str) -> None:
-    from matplotlib.patches import Rectangle
-
-    ax.add_patch(Rectangle((x0, y0), x1 - x0, y1 - y0, fill=False, edgecolor="0.55", lw=0.9,
-                           linestyle=(0, (4, 3)), gid="region", zorder=0))
-    ax.text(x0 + 0.08, y1 - 0.06, text, ha="left", va="top", fontsize=_FONT - 2, color="0.35", gid="region")
-
-
 def continuous_loop(*, reference: str = "$R(s)$", error: str = "$E(s)$", controller: str = "$C(s)$",
                     controller_caption: str = "PID, $K_p + K_i/s + K_d s$", command: str = r"$s\Theta_r(s)$",
                     command_word: str = "wheel speed", plant: str = "$G(s)$",
@@ -185,22 +78,41 @@ def continuous_loop(*, reference: str = "$R(s)$", error: str = "$E(s)$", control
 
     The defaults draw chapter 4's robot loop (wheel speed :math:`s\Theta_r(s)` in, tilt
     :math:`\Theta_p(s)` out); the arguments relabel the signals and blocks for another
-    plant (see :func:`propeller_loop`).
+    plant (see :func:`propeller_loop`). One row, :data:`~coursekit.views.figures.style.WIDTH_IN`
+    wide, each segment as long as its labels; the feedback runs under the captions.
     """
-    fig, ax = _axes((7.6, 2.4), (-0.2, 8.4), (0.1, 2.35))
-    y = 1.55
-    r_in = point(ax, "reference", 0.0, y, dot=False)
-    s = summing_junction(ax, "error", 1.3, y, {"left": "+", "bottom": "-"})
-    c = block(ax, "C", 3.2, y, controller, w=1.3, caption=controller_caption)
-    g = block(ax, "G", 5.75, y, plant, w=1.3, caption=plant_caption)
-    b = point(ax, "branch", 6.85, y)
-    out = point(ax, output_word, 8.2, y, dot=False)
+    fig, ax = _axes(style.WIDTH_IN, 2.0)
+    width = lambda text: _size(ax, text)[0]  # noqa: E731
+    height = lambda text: _size(ax, text)[1]  # noqa: E731
+    pad = 0.2
+    label_h = max(height(t) for t in (reference, error, command, output))
+    h = max(0.5, 2 * (_GAP + label_h) + 0.06)                # the captions above clear the labels
+    x_in = 0.03
+    sx = x_in + max(width(reference), width("reference")) + pad + 0.05 + _R
+    wc = max(width(controller) + 0.24, 0.55)
+    cx = sx + _R + max(width(error), width("error")) + pad + wc / 2
+    wg = max(width(plant) + 0.24, 0.55)
+    gx = cx + wc / 2 + max(width(command), width(command_word)) + pad + wg / 2
+    gx = max(gx, cx + (width(controller_caption) + width(plant_caption)) / 2 + 0.15)   # captions apart
+    bx = gx + wg / 2 + 0.12
+    ox = bx + max(width(output), width(output_word)) + pad
+    words_h = max(height(t) for t in ("reference", "error", command_word, output_word))
+    caption_h = max(height(controller_caption), height(plant_caption))
+    y_fb = 0.05 + height(feedback_word) + _GAP
+    y = y_fb + 0.14 + words_h + _GAP
+    _resize(fig, ax, max(style.WIDTH_IN, ox + 0.05), y + h / 2 + _GAP + caption_h + 0.05)
+    r_in = point(ax, "reference", x_in, y, dot=False)
+    s = summing_junction(ax, "error", sx, y, {"left": "+", "bottom": "-"})
+    c = block(ax, "C", cx, y, controller, w=wc, h=h, caption=controller_caption, caption_at="above")
+    g = block(ax, "G", gx, y, plant, w=wg, h=h, caption=plant_caption, caption_at="above")
+    b = point(ax, "branch", bx, y)
+    out = point(ax, output_word, ox, y, dot=False)
     arrow(ax, r_in, s, _h(r_in, s, "right"), reference, "reference")
     arrow(ax, s, c, _h(s, c), error, "error")
     arrow(ax, c, g, _h(c, g), command, command_word)
     arrow(ax, g, out, [g.port("right"), (b.x, y), out.port("left")], output, output_word, at=1)
-    arrow(ax, b, s, [b.port("bottom"), (b.x, 0.42), (s.x, 0.42), s.port("bottom")],
-          None, feedback_word, at=1, side="above")
+    arrow(ax, b, s, [b.port("bottom"), (b.x, y_fb), (s.x, y_fb), s.port("bottom")],
+          None, feedback_word, at=1, side="below")
     return fig
 
 
@@ -210,87 +122,104 @@ def propeller_loop() -> Any:
     :math:`G(s) = (K/J) / (s^2 + (c/J)s + mgL/J)` (teles2019 Section 3.1), which the
     course closes with python-control's ``feedback(C*G, 1)``
     (:func:`coursekit.design.loops.unity_feedback`)."""
-    return continuous_loop(controller_caption="PID, lead-lag, ...", command="$V(s)$",
-                           command_word="motor voltage",
-                           plant_caption=r"pendulum, $\dfrac{K/J}{s^2 + (c/J)s + mgL/J}$",
+    return continuous_loop(controller_caption="PID,\nlead-lag, ...", command="$V(s)$",
+                           command_word="motor\nvoltage",
+                           plant_caption="pendulum\n" r"$\dfrac{K/J}{s^2 + (c/J)s + mgL/J}$",
                            output=r"$\Theta(s)$", output_word="arm angle", feedback_word="measured angle")
 
 
 def sampled_loop(sample_time: float | None = None) -> Any:
     """Chapter 6's loop: the tilt sampled every :math:`T`, the discrete PID :math:`C(z)`, a zero-order hold.
 
-    ``sample_time`` (s), if given, is written next to :math:`T`.
+    ``sample_time`` (s), if given, is written next to :math:`T`. Drawn as a ring, to fit
+    :data:`~coursekit.views.figures.style.WIDTH_IN`: the Arduino's part along the top and down
+    the left (junction, :math:`C(z)`, sampler, in the dashed box), the hold and the robot down
+    the right, the tilt back along the bottom.
     """
-    fig, ax = _axes((8.6, 2.9), (-0.2, 9.7), (-0.05, 2.7))
-    y, yb = 1.7, 0.55
+    width_in = style.WIDTH_IN
+    fig, ax = _axes(width_in, 3.0)
+    y_top, y_mid, y_low, y_s = 2.3, 1.45, 0.38, 1.0
+    x_s, x_r, edge = 1.05, 3.9, 2.45
     t_label = "$T$" if sample_time is None else f"$T$ = {1e3 * float(sample_time):g} ms"
-    _region(ax, 0.55, 0.05, 3.4, 2.6, "Arduino, once every $T$")
-    r_in = point(ax, "reference", -0.1, y, dot=False)
-    s = summing_junction(ax, "error", 1.1, y, {"left": "+", "bottom": "-"})
-    c = block(ax, "C", 2.6, y, "$C(z)$", w=1.2, caption="discrete PID")
-    z = block(ax, "ZOH", 4.85, y, "ZOH", w=1.1, caption="zero-order hold")
-    g = block(ax, "G", 6.9, y, "$G(s)$", w=1.2, caption="robot")
-    b = point(ax, "branch", 8.0, y)
-    out = point(ax, "tilt", 9.5, y, dot=False)
-    smp = block(ax, "sampler", 2.6, yb, "", w=0.72, h=0.36)
-    smp_patch = ax.patches[-1]
-    smp_patch.set_edgecolor("none")
-    ax.plot([smp.x + 0.3, smp.x + 0.08], [yb, yb], color=_LINE, lw=1.2, gid="sampler-switch")
-    ax.plot([smp.x + 0.08, smp.x - 0.22], [yb, yb + 0.17], color=_LINE, lw=1.2, gid="sampler-switch")
-    ax.plot([smp.x - 0.22, smp.x - 0.35], [yb, yb], color=_LINE, lw=1.2, gid="sampler-switch")
-    ax.text(smp.x, yb - 0.13, t_label, ha="center", va="top", fontsize=_FONT, gid="text:sampler")
+    _region(ax, 0.0, 0.76, edge, 2.95, "Arduino, once every $T$")
+    r_in = point(ax, "reference", 0.03, y_top, dot=False)
+    s = summing_junction(ax, "error", x_s, y_top, {"left": "+", "bottom": "-"})
+    c = block(ax, "C", 1.95, y_top, "$C(z)$", w=0.62, h=0.5, caption="discrete PID")
+    z = block(ax, "ZOH", x_r, y_mid, "ZOH", w=0.55, h=0.5, caption="zero-order\nhold", caption_at="left")
+    g = block(ax, "G", x_r, y_low, "$G(s)$", w=0.62, h=0.5, caption="robot", caption_at="right")
+    b = point(ax, "branch", x_s, y_low)
+    out = point(ax, "tilt", 0.03, y_low, dot=False)
+    smp = block(ax, "sampler", x_s, y_s, "", w=0.36, h=0.36)
+    ax.patches[-1].set_edgecolor("none")
+    for xs, ys in (([x_s, x_s], [y_s - 0.18, y_s - 0.07]), ([x_s, x_s - 0.15], [y_s - 0.07, y_s + 0.14]),
+                   ([x_s, x_s], [y_s + 0.1, y_s + 0.18])):
+        ax.plot(xs, ys, color=_LINE, lw=1.2, gid="sampler-switch", solid_capstyle="butt")
+    ax.text(x_s - 0.24, y_s, t_label, ha="right", va="center", fontsize=_FONT, gid="text:sampler")
     arrow(ax, r_in, s, _h(r_in, s, "right"), "$r[k]$", "reference")
     arrow(ax, s, c, _h(s, c), "$e[k]$", "error")
-    arrow(ax, c, z, _h(c, z), "$u[k]$", "wheel speed")
-    arrow(ax, z, g, _h(z, g), "$u(t)$", "held")
-    arrow(ax, g, out, [g.port("right"), (b.x, y), out.port("left")], r"$\theta_p(t)$", "tilt", at=1)
-    arrow(ax, b, smp, [b.port("bottom"), (b.x, yb), smp.port("right")], None, None)
-    arrow(ax, smp, s, [smp.port("left"), (s.x, yb), s.port("bottom")],
-          r"$\theta_p[k] = \theta_p(kT)$", None, at=0, side="above")
+    arrow(ax, c, z, [c.port("right"), (x_r, y_top), z.port("top")], "$u[k]$", "wheel speed")
+    arrow(ax, z, g, _h(z, g, "bottom", "top"), "$u(t)$", "held", side="right")
+    arrow(ax, g, out, [g.port("left"), (b.x, y_low), out.port("right")], r"$\theta_p(t)$", "tilt")
+    arrow(ax, b, smp, _h(b, smp, "top", "bottom"))
+    arrow(ax, smp, s, _h(smp, s, "top", "bottom"), r"$\theta_p[k] = \theta_p(kT)$", None, side="right")
     return fig
 
 
 def firmware_cascade() -> Any:
-    """Chapter 7's loop: the thesis's ``loop()``, the speed PID around the balancing PID, as the mirror runs it."""
-    fig, ax = _axes((10.0, 4.5), (-0.35, 12.3), (-0.72, 4.35))
-    y1, y2, y3 = 3.2, 1.75, 0.3
-    _region(ax, 0.4, -0.55, 8.58, 4.25, "Arduino, loop() once every period")
-    r_in = point(ax, "throttle", -0.25, y1, dot=False)
-    s_v = summing_junction(ax, "speed error", 0.85, y1, {"left": "+", "bottom": "-"})
-    pid_v = block(ax, "speed PID", 2.1, y1, "speed PID\nspeed_pid", w=1.4, h=0.75,
-                  caption="outer loop; output within\n$\\pm$angleLimit", fontsize=9)
-    s_a = summing_junction(ax, "angle error", 3.85, y1, {"left": "+", "bottom": "-"})
-    pid_a = block(ax, "stability PID", 5.2, y1, "stability PID\nstability_pid", w=1.5, h=0.75,
-                  caption="inner loop: balancing", fontsize=9)
-    mot = block(ax, "setSpeedMotor", 7.45, y1, "setSpeedMotor\n$\\pm$MAX_ACCEL", w=1.5, h=0.75,
-                caption="speed within $\\pm$MAX_SPEED", fontsize=9)
-    step = block(ax, "steppers", 9.9, y1, "stepper\nmotors", w=1.2, h=0.75, fontsize=9)
-    body = block(ax, "body", 11.65, y1, "body\n(chassis,\nwheels)", w=1.1, h=0.9, fontsize=9)
-    imu = block(ax, "IMU", 11.65, y2, "IMU\nMPU-6050", w=1.1, h=0.75, fontsize=9)
-    cf = block(ax, "complementary filter", 7.45, y2, "complementary\nfilter, Eq. (103)", w=1.55, h=0.75,
-               caption="compute_angle", fontsize=9)
-    b_a = point(ax, "angle branch", 5.2, y2)
-    est = block(ax, "speed estimate", 5.2, y3, "speed estimate\n$-\\bar v_m + \\dot{\\hat\\theta}_p$",
-                w=1.75, h=0.75, fontsize=9)
-    filt = block(ax, "speed filter", 2.1, y3, "low-pass\nfilter", w=1.5, h=0.75,
-                 caption="speed_filtered", fontsize=9)
-    b_m = point(ax, "motor branch", 8.4, y1)
-    arrow(ax, r_in, s_v, _h(r_in, s_v, "right"), None, "throttle")
-    arrow(ax, s_v, pid_v, _h(s_v, pid_v))
-    arrow(ax, pid_v, s_a, _h(pid_v, s_a), None, "target_angle")
-    arrow(ax, s_a, pid_a, _h(s_a, pid_a))
-    arrow(ax, pid_a, mot, _h(pid_a, mot), None, "control_output")
-    arrow(ax, mot, step, [mot.port("right"), (b_m.x, y1), step.port("left")], None, "step rate", at=1)
-    arrow(ax, step, body, _h(step, body), r"$\dot\varphi$", "wheel rate")
-    arrow(ax, body, imu, [body.port("bottom"), imu.port("top")], r"$\theta_p$", None, side="right")
-    arrow(ax, imu, cf, _h(imu, cf, "left", "right"), None, "ay, az, gx", side="above")
-    arrow(ax, cf, s_a, [cf.port("left"), (s_a.x, y2), s_a.port("bottom")],
-          r"$\hat\theta_p$", "current_angle", at=0, side="above")
-    arrow(ax, b_a, est, [b_a.port("bottom"), est.port("top")])
-    arrow(ax, b_m, est, [b_m.port("bottom"), (b_m.x, y3), est.port("right")],
+    """Chapter 7's loop: the thesis's ``loop()``, the speed PID around the balancing PID, as the mirror runs it.
+
+    Drawn top to bottom to fit :data:`~coursekit.views.figures.style.WIDTH_IN`: the forward path
+    down the left (throttle to the body), the tilt's feedback up the middle (IMU, complementary
+    filter, into the stability PID's junction), the speed's up the right (speed estimate,
+    low-pass filter, into the speed PID's junction). The motor branch's line crosses the IMU's
+    (the cascade cannot be drawn flat); the dashed box is what runs on the Arduino.
+    """
+    lift = -1.05                                   # the rows below, from the body (bottom) to the throttle (top)
+    fig, ax = _axes(style.WIDTH_IN, 7.4 + lift)
+    x_f, x_m, x_s = 1.62, 2.95, 4.13
+    y_v, y_sp, y_a, y_st, y_set, y_mb, y_step, y_body = (y + lift for y in (6.5, 5.9, 5.05, 4.5, 3.7, 3.15, 2.45, 1.55))
+    y_cf, y_est, y_filt, y_top, y_box = 3.7 + lift, 4.55 + lift, 6.0 + lift, 7.3 + lift, 2.95 + lift
+    _region(ax, 0.0, y_box, style.WIDTH_IN, 6.85 + lift, "")
+    ax.texts[-1].remove()
+    ax.text(style.WIDTH_IN - _GAP, 6.85 + lift - _GAP, "Arduino, loop() once every period", ha="right", va="top",
+            fontsize=_FONT, color=_GREY, gid="region")
+    r_in = point(ax, "throttle", x_f, y_top, dot=False)
+    s_v = summing_junction(ax, "speed error", x_f, y_v, {"top": "+", "right": "-"})
+    pid_v = block(ax, "speed PID", x_f, y_sp, "speed PID\nspeed_pid", w=1.0, h=0.5,
+                  caption="outer loop,\n$\\pm$angleLimit", caption_at="left")
+    s_a = summing_junction(ax, "angle error", x_f, y_a, {"top": "+", "right": "-"})
+    pid_a = block(ax, "stability PID", x_f, y_st, "stability PID\nstability_pid", w=1.05, h=0.5,
+                  caption="inner loop,\nbalancing", caption_at="left")
+    mot = block(ax, "setSpeedMotor", x_f, y_set, "setSpeedMotor\n$\\pm$MAX_ACCEL", w=1.2, h=0.5,
+                caption="speed within\n$\\pm$MAX_SPEED", caption_at="left")
+    b_m = point(ax, "motor branch", x_f, y_mb)
+    step = block(ax, "steppers", x_f, y_step, "stepper\nmotors", w=0.85, h=0.5)
+    body = block(ax, "body", x_f, y_body, "body\n(chassis,\nwheels)", w=0.9, h=0.66)
+    imu = block(ax, "IMU", x_m, y_body, "IMU\nMPU-6050", w=0.9, h=0.5)
+    cf = block(ax, "complementary filter", x_m, y_cf, "complementary\nfilter, Eq. (103)\ncompute_angle",
+               w=1.3, h=0.62)
+    b_a = point(ax, "angle branch", x_m, y_est)
+    est = block(ax, "speed estimate", x_s, y_est, "speed estimate\n$-\\bar v_m + \\dot{\\hat\\theta}_p$",
+                w=1.28, h=0.6)
+    filt = block(ax, "speed filter", x_s, y_filt, "low-pass\nfilter", w=0.85, h=0.5)
+    arrow(ax, r_in, s_v, _h(r_in, s_v, "bottom", "top"), None, "throttle", side="left")
+    arrow(ax, s_v, pid_v, _h(s_v, pid_v, "bottom", "top"))
+    arrow(ax, pid_v, s_a, _h(pid_v, s_a, "bottom", "top"), None, "target_angle", side="left")
+    arrow(ax, s_a, pid_a, _h(s_a, pid_a, "bottom", "top"))
+    arrow(ax, pid_a, mot, _h(pid_a, mot, "bottom", "top"), None, "control_output", side="right")
+    arrow(ax, mot, step, [mot.port("bottom"), (x_f, y_mb), step.port("top")], None, "step rate", side="left")
+    arrow(ax, step, body, _h(step, body, "bottom", "top"), r"$\dot\varphi$", "wheel rate", side="left")
+    arrow(ax, body, imu, _h(body, imu), r"$\theta_p$", None)
+    arrow(ax, imu, cf, _h(imu, cf, "top", "bottom"), None, "ay, az, gx", side="right")
+    arrow(ax, cf, s_a, [cf.port("top"), (x_m, y_a), s_a.port("right")],
+          r"$\hat\theta_p$", "current_angle", at=1, side="below")
+    arrow(ax, b_a, est, _h(b_a, est))
+    arrow(ax, b_m, est, [b_m.port("right"), (x_m, y_mb), (x_s, y_mb), est.port("bottom")],
           None, "speed_motor", at=1, side="above")
-    arrow(ax, est, filt, _h(est, filt, "left", "right"), None, "estimated_speed", side="above")
-    arrow(ax, filt, s_v, [filt.port("left"), (s_v.x, y3), s_v.port("bottom")], None, None)
+    arrow(ax, est, filt, [est.port("top"), (x_s, y_a + 0.12), filt.port("bottom")], None, "estimated_speed",
+          at=1, side="left")                     # the word above the tilt's corner
+    arrow(ax, filt, s_v, [filt.port("top"), (x_s, y_v), s_v.port("right")], None, "speed_filtered", at=1,
+          side="below")
     return fig
 
 
@@ -327,49 +256,71 @@ def state_feedback_loop(*, gain: str = "$-K$", gain_caption: str = "LQR gain", h
 def _discrete_state_feedback(gain: str, gain_caption: str, hold: str | None, plant: str, plant_caption: str,
                              state: str, command: tuple[str, str], held: str, estimator: str | None,
                              estimator_caption: str, measured: tuple[str, str], estimate: str) -> Any:
-    fig, ax = _axes((8.0, 3.0), (-0.3, 8.9), (-0.35, 2.55))
-    y1, y2 = 1.85, 0.25
-    k = block(ax, "gain", 2.2, y2, gain, w=1.0, caption=gain_caption)
-    corner = point(ax, "u", 0.2, y1, dot=False)
-    z = block(ax, "ZOH", 2.6, y1, str(hold), w=1.0)
-    g = block(ax, "robot", 5.0, y1, plant, w=2.0, h=0.65, caption=plant_caption)
-    est = block(ax, "estimator", 5.6, y2, str(estimator), w=1.6, caption=estimator_caption)
-    b_u = point(ax, "u branch", 1.85, y1)
+    fig, ax = _axes(style.WIDTH_IN, 2.75)
+    width = lambda text: _size(ax, text)[0]  # noqa: E731
+    height = lambda text: _size(ax, text)[1]  # noqa: E731
+    y2 = 0.62
+    y1 = y2 + max(1.45, 0.3 + 0.62 + height(measured[1]) + 0.25)
+    x_c, x_v, h = 0.1, 4.05, 0.55
+    _resize(fig, ax, style.WIDTH_IN, y1 + h / 2 + 2 * _GAP + height(state) + 0.05)
+    wg = max(width(plant) + 0.36, 1.0)
+    west = max(width(str(estimator)) + 0.36, 1.0)
+    k = block(ax, "gain", 1.25, y2, gain, w=0.62, h=h, caption=gain_caption)
+    corner = point(ax, "u", x_c, y1, dot=False)
+    z = block(ax, "ZOH", 1.7, y1, str(hold), w=0.62, h=h)
+    g = block(ax, "robot", 3.0, y1, plant, w=wg, h=h, caption=plant_caption)
+    est = block(ax, "estimator", 3.0, y2, str(estimator), w=west, h=h, caption=estimator_caption)
+    b_u = point(ax, "u branch", 1.22, y1)
+    y_m = min(y1 - h / 2 - 2 * _GAP - height(plant_caption) - 0.12, (y1 + y2) / 2 + 0.1)
     arrow(ax, k, z, [k.port("left"), (corner.x, y2), (corner.x, y1), z.port("left")],
-          command[0], command[1], at=2, side="above")
+          command[0], command[1].replace(" ", "\n", 1), at=2, side="above")
     arrow(ax, z, g, _h(z, g), held)
-    arrow(ax, g, est, [g.port("right"), (7.6, y1), (7.6, y2), est.port("right")],
-          measured[0], measured[1], at=1, side="left")
-    arrow(ax, b_u, est, [b_u.port("bottom"), (b_u.x, 1.05), (est.x - 0.4, 1.05),
-                         (est.x - 0.4, est.port("top")[1])])
+    arrow(ax, g, est, [g.port("right"), (x_v, y1), (x_v, y2), est.port("right")],
+          measured[0], measured[1], at=1, side="right")
+    arrow(ax, b_u, est, [b_u.port("bottom"), (b_u.x, y_m), (est.x - 0.35, y_m),
+                         (est.x - 0.35, est.port("top")[1])])
     arrow(ax, est, k, _h(est, k, "left", "right"), estimate)
-    ax.text(5.0, y1 + 0.52, state, ha="center", va="bottom", fontsize=_FONT - 1, gid="state")
+    ax.text(g.x, y1 + h / 2 + _GAP, state, ha="center", va="bottom", fontsize=_FONT, gid="state")
     return fig
 
 
 def _continuous_state_feedback(gain: str, gain_caption: str, plant: str, plant_caption: str, state: str,
                                command: tuple[str, str], reference: tuple[str, str],
                                output: tuple[str, str, str] | None, measured: tuple[str, str]) -> Any:
-    fig, ax = _axes((8.6, 3.0), (-0.3, 9.5), (-0.35, 2.55))
-    y1, y2 = 1.85, 0.25
-    r_in = point(ax, "reference", -0.1, y1, dot=False)
-    nbar = block(ax, "reference gain", 0.9, y1, reference[1], w=0.75, caption="reference gain")
-    s = summing_junction(ax, "sum", 2.0, y1, {"left": "+", "bottom": "-"})
-    g = block(ax, "plant", 4.5, y1, plant, w=1.9, h=0.65, caption=plant_caption)
-    b = point(ax, "state branch", 6.2, y1)
-    k = block(ax, "gain", 4.5, y2, gain, w=1.0, caption=gain_caption)
-    arrow(ax, r_in, nbar, _h(r_in, nbar, "right"), reference[0], "reference")
+    fig, ax = _axes(style.WIDTH_IN, 2.6)
+    width = lambda text: _size(ax, text)[0]  # noqa: E731
+    height = lambda text: _size(ax, text)[1]  # noqa: E731
+    h, pad = 0.55, 0.18
+    two = lambda text: text.replace(" ", "\n", 1)  # noqa: E731
+    y2 = 0.1 + height(gain_caption) + _GAP + h / 2
+    y1 = y2 + 1.35
+    y_state = y1 + h / 2 + 2 * _GAP + height(plant_caption)
+    _resize(fig, ax, style.WIDTH_IN, y_state + height(state) + 0.05)
+    x_in = 0.03
+    nx = x_in + width(reference[0]) + pad + 0.22
+    sx = nx + 0.22 + 0.2 + _R
+    gw = max(width(plant) + 0.36, 1.0)
+    gx = sx + _R + max(width(command[0]), width(two(command[1]))) + pad + gw / 2
+    bx = gx + gw / 2 + 0.14
+    r_in = point(ax, "reference", x_in, y1, dot=False)
+    nbar = block(ax, "reference gain", nx, y1, reference[1], w=0.44, h=h, caption=two("reference gain"))
+    s = summing_junction(ax, "sum", sx, y1, {"left": "+", "bottom": "-"})
+    g = block(ax, "plant", gx, y1, plant, w=gw, h=h, caption=plant_caption, caption_at="above")
+    b = point(ax, "state branch", bx, y1)
+    k = block(ax, "gain", gx, y2, gain, w=0.62, h=h, caption=gain_caption)
+    arrow(ax, r_in, nbar, _h(r_in, nbar, "right"), reference[0])
     arrow(ax, nbar, s, _h(nbar, s))
-    arrow(ax, s, g, _h(s, g), command[0], command[1])
+    arrow(ax, s, g, _h(s, g), command[0], two(command[1]))
     if output is not None:
-        c = block(ax, "C", 7.25, y1, output[1], w=1.0)
-        out = point(ax, "output", 9.2, y1, dot=False)
+        c = block(ax, "C", bx + 0.2 + 0.22, y1, output[1], w=0.44, h=h)
+        ox = c.x + 0.22 + max(width(output[0]), width(two(output[2]))) + pad
+        out = point(ax, "output", ox, y1, dot=False)
         arrow(ax, g, c, [g.port("right"), (b.x, y1), c.port("left")], None, None)
-        arrow(ax, c, out, _h(c, out, "right"), output[0], output[2])
+        arrow(ax, c, out, _h(c, out, "right"), output[0], two(output[2]))
     arrow(ax, b, k, [b.port("bottom"), (b.x, y2), k.port("right")], measured[0], measured[1], at=0,
-          side="right")
+          side="left", word_side="right")
     arrow(ax, k, s, [k.port("left"), (s.x, y2), s.port("bottom")], "$Kx$", None, at=0, side="above")
-    ax.text(4.5, y1 + 0.52, state, ha="center", va="bottom", fontsize=_FONT - 1, gid="state")
+    ax.text(g.x, y_state, state, ha="center", va="bottom", fontsize=_FONT, gid="state")
     return fig
 
 
@@ -390,44 +341,31 @@ def linearized_plant() -> Any:
     :math:`G(s)` of Eqs. (60)-(61), both driven by the wheel's speed (the input of the
     thesis's Eq. (64)) and giving the tilt; the arrow between them says what linearizing
     and the Laplace transform do."""
-    fig, ax = _axes((8.6, 3.4), (-0.2, 9.6), (-0.25, 3.25))
-    y1, y2 = 2.55, 0.65
-    top_in = point(ax, "wheel speed", 0.0, y1, dot=False)
-    nl = block(ax, "nonlinear", 4.6, y1, "nonlinear robot, Eqs. (43)$-$(44)\nwith $\\sin\\theta_p$, "
-               "$\\cos\\theta_p$, $\\dot\\theta_p^2$", w=3.6, h=0.8)
-    top_out = point(ax, "tilt", 9.3, y1, dot=False)
-    low_in = point(ax, "wheel speed (s)", 0.0, y2, dot=False)
-    g = block(ax, "G", 4.6, y2, r"$G(s) = \dfrac{-(\mathbb{C} + \mathbb{D})\,s}"
-              r"{(\mathbb{A} + \mathbb{E})\,s^2 - \mathbb{B}}$", w=3.6, h=0.9,
-              caption="linear plant, Eqs. (60)$-$(61) with the sign of Eq. (58) corrected; numbers: Eq. (64)")
-    low_out = point(ax, "tilt (s)", 9.3, y2, dot=False)
-    arrow(ax, top_in, nl, _h(top_in, nl, "right"), r"$\dot\theta_r(t)$", "wheel speed")
+    fig, ax = _axes(style.WIDTH_IN, 3.1)
+    y1, y2, xc = 2.65, 0.8, 2.45
+    top_in = point(ax, "wheel speed", 0.03, y1, dot=False)
+    nl = block(ax, "nonlinear", xc, y1, "nonlinear robot, Eqs. (43)$-$(44),\nwith $\\sin\\theta_p$, "
+               "$\\cos\\theta_p$, $\\dot\\theta_p^2$", w=2.45, h=0.62)
+    top_out = point(ax, "tilt", style.WIDTH_IN - 0.03, y1, dot=False)
+    low_in = point(ax, "wheel speed (s)", 0.03, y2, dot=False)
+    g = block(ax, "G", xc, y2, r"$G(s) = \dfrac{-(\mathbb{C} + \mathbb{D})\,s}"
+              r"{(\mathbb{A} + \mathbb{E})\,s^2 - \mathbb{B}}$", w=1.7, h=0.62,
+              caption="linear plant, Eqs. (60)$-$(61), the sign of\nEq. (58) corrected; numbers: Eq. (64)")
+    low_out = point(ax, "tilt (s)", style.WIDTH_IN - 0.03, y2, dot=False)
+    arrow(ax, top_in, nl, _h(top_in, nl, "right"), r"$\dot\theta_r(t)$", "wheel\nspeed")
     arrow(ax, nl, top_out, _h(nl, top_out, "right", "left"), r"$\theta_p(t)$", "tilt")
-    arrow(ax, low_in, g, _h(low_in, g, "right"), r"$s\Theta_r(s)$", "wheel speed")
+    arrow(ax, low_in, g, _h(low_in, g, "right"), r"$s\Theta_r(s)$", "wheel\nspeed")
     arrow(ax, g, low_out, _h(g, low_out, "right", "left"), r"$\Theta_p(s)$", "tilt")
     head = ax.annotate("", xy=g.port("top"), xytext=nl.port("bottom"), zorder=1,
                        arrowprops=dict(arrowstyle="-|>", color="0.45", lw=1.2, linestyle="--",
                                        shrinkA=0, shrinkB=0, mutation_scale=12))
     head.set_gid("step:arrow")
     ym = (nl.port("bottom")[1] + g.port("top")[1]) / 2
-    ax.text(nl.x - 0.15, ym, "linearize about $\\theta_p = 0$, Eqs. (45)$-$(47):\n"
-            "$\\sin\\theta_p \\approx \\theta_p$,  $\\cos\\theta_p \\approx 1$,  "
-            "$\\dot\\theta_p^2 \\approx 0$", ha="right", va="center", fontsize=_FONT - 1,
+    ax.text(xc - 0.12, ym, "linearize about $\\theta_p = 0$,\nEqs. (45)$-$(47):\n"
+            "$\\sin\\theta_p \\approx \\theta_p$\n$\\cos\\theta_p \\approx 1$\n"
+            "$\\dot\\theta_p^2 \\approx 0$", ha="right", va="center", fontsize=_FONT,
             gid="step:linearize")
-    ax.text(nl.x + 0.15, ym, "Laplace, zero initial state, Eqs. (57)$-$(58);\n"
-            "eliminate $T_r$, $X = R\\,\\Theta_r$, Eq. (59)", ha="left", va="center",
-            fontsize=_FONT - 1, gid="step:laplace")
+    ax.text(xc + 0.12, ym, "Laplace, zero initial\nstate, Eqs. (57)$-$(58);\n"
+            "eliminate $T_r$,\n$X = R\\,\\Theta_r$, Eq. (59)", ha="left", va="center",
+            fontsize=_FONT, gid="step:laplace")
     return fig
-
-
-def texts(fig: Any) -> list[str]:
-    """Every non-empty string drawn in ``fig`` (blocks, captions, signal labels, signs)."""
-    return [t.get_text() for ax in fig.axes for t in ax.texts if t.get_text()]
-
-
-def connections(fig: Any) -> list[Any]:
-    """The connections drawn in ``fig``: the annotations whose gid is ``"<from>-><to>"``."""
-    from matplotlib.text import Annotation
-
-    return [a for ax in fig.axes for a in ax.texts
-            if isinstance(a, Annotation) and a.get_gid() and "->" in a.get_gid()]
