@@ -22,7 +22,7 @@ from coursekit.sim.twin import run as twin_run
 from coursekit.studies import balancing as bl
 from coursekit.views import firmware_build as fb
 from coursekit.views import firmware_pil as pil
-from coursekit.views.firmware_source import render_firmware
+from coursekit.views.firmware_source import _MPU_RESET_MS, FAILSAFE, render_firmware
 
 _IN_CI = bool(os.environ.get("CI"))
 _MISSING = pil.simavr_missing() or fb.toolchain_missing()
@@ -78,8 +78,9 @@ def test_the_image_boots_and_configures_the_sensor(released: pil.PilRun) -> None
     assert regs[0x1B] == 0x00 and regs[0x1C] == 0x00, "±250 deg/s and ±2 g, the scales control.cpp divides by"
     assert regs[0x1A] == 5, "CONFIG: DLPF_CFG 5 (10 Hz), the twin's IMU model"
     assert pil.full_scale_divisors(regs) == (1, 1)
-    # setup()'s read after the 100 ms reset delay, then one read per loop period
-    assert 0.1 < released.setup_cycle / pil.CLOCK_HZ < 0.11
+    # setup()'s read after the reset delay and the wait for the gyro's start-up, then one read per period
+    boot = (_MPU_RESET_MS + FAILSAFE["STARTUP_MS"]) / 1000
+    assert boot < released.setup_cycle / pil.CLOCK_HZ < boot + 0.01
     period = np.median(released.period)
     assert period == pytest.approx(HARDWARE.loop_period * pil.CLOCK_HZ, rel=0.005)
     assert np.all(released.ignored == 0) and released.samples[-1].naks == 0
@@ -108,6 +109,7 @@ class Mutant:
     old: str
     new: str
     scenario: Scenario = SHORT
+    more: tuple[tuple[str, str], ...] = ()      # further edits of the same file
 
 
 MUTANTS = {
@@ -134,8 +136,11 @@ MUTANTS = {
 
 def _mutate(files: dict[str, str], sketch: str, m: Mutant) -> dict[str, str]:
     name = f"{sketch}.ino" if m.file == "ino" else m.file
-    assert files[name].count(m.old) == 1, f"the mutant's text is not (once) in {name}: {m.old!r}"
-    return {**files, name: files[name].replace(m.old, m.new)}
+    text = files[name]
+    for old, new in ((m.old, m.new), *m.more):
+        assert text.count(old) == 1, f"the mutant's text is not (once) in {name}: {old!r}"
+        text = text.replace(old, new)
+    return {**files, name: text}
 
 
 def _judge(r: pil.PilRun, twin_of_scenario, scenario: Scenario) -> tuple[str, ...]:
@@ -240,3 +245,83 @@ def test_the_budget_refuses_what_it_cannot_count(released: pil.PilRun) -> None:
     assert budget.max_step_rate() == pytest.approx(2e6 / 267, rel=1e-9)     # OCR 266 at MAX_SPEED
     with pytest.raises(ValueError, match="profile"):
         budget.from_run(released)                                           # not profiled
+
+
+# ------------------------------------------------------------------------------ a firmware that fails safe
+#: The fault scenarios: the robot let go at 3 degrees (a running firmware drives its wheels), or
+#: lying against something at 79 degrees (on the floor, :data:`coursekit.sim.twin.FALLEN`, is 80).
+UPRIGHT = Scenario(3.0, 3.0)
+LYING = Scenario(1.5, 79.0)
+#: The MPU-6050's gyro start-up, typical (datasheet): the sensor registers read 0 until then.
+STARTUP_CYCLES = int(0.030 * pil.CLOCK_HZ)
+
+
+def _blinks(r: pil.PilRun) -> int:
+    led = r.balancing.astype(int)
+    return int(np.sum(np.diff(led) == 1))
+
+
+def _fault_run(elf: Path, exe: Path, scenario: Scenario, **kw) -> pil.PilRun:
+    return pil.run(elf, scenario, HARDWARE, exe=exe, keep_going=True, boot_timeout_s=0.5, **kw)
+
+
+@pytest.mark.parametrize("fault", ["absent", "not an MPU-6050"])
+def test_without_its_sensor_the_image_keeps_the_drivers_off_and_blinks(fault: str, image: Path, exe: Path) -> None:
+    kw = {"absent": True} if fault == "absent" else {"fault": pil.Fault(whoami=0x70)}
+    r = _fault_run(image, exe, UPRIGHT, **kw)
+    assert not r.enabled.any() and float(np.max(np.abs(r.wheel))) == 0.0
+    blink_periods = (r.t[-1] - r.t[0]) / (FAILSAFE["BLINK_PERIOD_MS"] / 1000)
+    assert _blinks(r) >= FAILSAFE["BLINK_ABSENT"] * int(blink_periods)    # the code, every period
+    last = r.samples[-1]
+    assert (last.naks > 0) if fault == "absent" else (last.whoami_reads > 1)   # and it keeps trying
+
+
+def test_the_image_waits_out_the_sensors_start_up(image: Path, exe: Path) -> None:
+    """A chip still starting reads 0: an angle of 0, which would engage balancing on a robot lying
+    at 79 degrees. The image waits, then for a plausible reading, and does not engage."""
+    r = _fault_run(image, exe, LYING, startup_cycles=STARTUP_CYCLES)
+    assert not r.enabled.any() and not r.balancing.any()
+    assert r.raw[0][1] != 0 or r.raw[0][2] != 0
+
+
+def test_a_sensor_lost_while_balancing_lets_go_at_once_and_it_comes_back_disengaged(image: Path, exe: Path) -> None:
+    lost, back = 1.5, 2.5
+    r = _fault_run(image, exe, Scenario(4.0, 3.0), fault=pil.Fault(vanish_s=lost, return_s=back))
+    t_boot = r.setup_cycle / pil.CLOCK_HZ
+    before = r.t < lost - t_boot
+    after = r.t > lost - t_boot + HARDWARE.loop_period * 1.5          # the first read after the loss fails
+    assert r.enabled[before][-1].all() and r.balancing[before][-1]      # balancing until then
+    assert not r.enabled[after].any()                                  # both drivers off, for good
+    assert _blinks(r) >= FAILSAFE["BLINK_LOST"]
+    assert r.fell                                                       # let go, it falls over
+    assert r.samples[-1].whoami_reads >= 2                              # asked again once it answered
+    assert not r.balancing[r.t > back - t_boot + 0.5].any()             # lying on the floor: no engage
+
+
+FAILSAFE_MUTANTS = {
+    "no start-up wait": (Mutant("ino", "if (ck_mpu_read(ay, az, gx) && ck_plausible(*ay, *az)) return true;",
+                                "if (ck_mpu_read(ay, az, gx)) return true;",
+                                more=(("delay(CK_FS_STARTUP_MS);", ";"),)), "startup"),
+    "a lost sensor ignored": (Mutant("ino", "if (!ck_mpu_read(&ay, &az, &gx)) {", "if (!ck_mpu_read(&ay, &az, &gx) && false) {"),
+                              "lost"),
+    "no WHO_AM_I check": (Mutant("ino", "return ck_mpu_read_bytes(CK_MPU_WHO_AM_I, &id, 1) && id == CK_FS_WHO_AM_I_VALUE;",
+                                 "ck_mpu_read_bytes(CK_MPU_WHO_AM_I, &id, 1);\n    return true;"), "whoami"),
+}
+
+
+@pytest.mark.parametrize("name", sorted(FAILSAFE_MUTANTS))
+def test_a_fail_safe_mutant_fails_its_fault_scenario(name: str, design, work: Path, exe: Path) -> None:
+    m, scenario = FAILSAFE_MUTANTS[name]
+    _, _, source = design
+    report = fb.build_for_board(_mutate(dict(source.files), source.sketch, m), work / "failsafe" / name.replace(" ", "_"),
+                                cache_dir=work / "objects")
+    assert report.ok, report.log
+    if scenario == "startup":
+        r = _fault_run(report.elf, exe, LYING, startup_cycles=STARTUP_CYCLES)
+        assert r.enabled.any(), "the start-up scenario did not catch the mutant: it did not engage lying at 79 degrees"
+    elif scenario == "lost":
+        r = _fault_run(report.elf, exe, Scenario(2.5, 3.0), fault=pil.Fault(vanish_s=1.5))
+        assert r.enabled[-1].any(), "the lost-sensor scenario did not catch the mutant: its drivers went off"
+    else:
+        r = _fault_run(report.elf, exe, UPRIGHT, fault=pil.Fault(whoami=0x70))
+        assert r.enabled.any(), "the wrong-chip scenario did not catch the mutant: it did not run the motors"

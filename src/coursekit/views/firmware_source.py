@@ -50,7 +50,7 @@ __all__ = ["MPU6050_REGISTERS", "FirmwareSource", "law_name", "render_firmware",
 #: (InvenSense, MPU-6000/MPU-6050 Register Map and Descriptions, rev. 4.2).
 MPU6050_REGISTERS = {
     "ADDRESS": 0x68, "PWR_MGMT_1": 0x6B, "GYRO_CONFIG": 0x1B, "ACCEL_CONFIG": 0x1C, "CONFIG": 0x1A,
-    "ACCEL_XOUT_H": 0x3B, "DEVICE_RESET": 0x80, "CLOCK_PLL_X": 0x01,
+    "ACCEL_XOUT_H": 0x3B, "DEVICE_RESET": 0x80, "CLOCK_PLL_X": 0x01, "WHO_AM_I": 0x75,
     "OFFSETS": (0x06, 0x08, 0x0A, 0x13, 0x15, 0x17),       # XA, YA, ZA_OFFS_H and XG, YG, ZG_OFFS_USRH
 }
 #: The register map's tables: FS_SEL by gyro full scale (deg/s), AFS_SEL by accelerometer full
@@ -60,6 +60,17 @@ _ACCEL_AFS_SEL = {2: 0, 4: 1, 8: 2, 16: 3}
 _DLPF_CFG = {260: 0, 184: 1, 94: 2, 44: 3, 21: 4, 10: 5, 5: 6}
 #: Wait after the chip's reset, ms (the datasheet's start-up time for register access).
 _MPU_RESET_MS = 100
+#: The fail-safe board file's own choices (issue 23, item 4), not the thesis's:
+#: WHO_AM_I's value on an MPU-6050 (register map, 4.32: the address's upper six bits, 0x68);
+#: the wait after wake-up (the datasheet's gyro start-up time is 30 ms typical: three times that);
+#: the plausible size of gravity in a still reading, as a share of 1 g (a chip still starting reads 0);
+#: the Wire timeout (a read at 400 kHz takes 0.4 ms; a stuck bus is given up after 5 ms, and the
+#: TWI is reset); how long the sensor may be lost before the motors are switched off (one period:
+#: the first failed read disables them), how often a lost sensor is tried again, and the blink codes
+#: of the LED (blinks per 2 s: 2 for no sensor, 3 for a lost one).
+FAILSAFE = {"WHO_AM_I_VALUE": 0x68, "STARTUP_MS": 90, "GRAVITY_MIN_PERCENT": 50, "GRAVITY_MAX_PERCENT": 150,
+            "STARTUP_TRIES": 50, "I2C_TIMEOUT_US": 5000, "RETRY_MS": 200, "BLINK_ABSENT": 2, "BLINK_LOST": 3,
+            "BLINK_PERIOD_MS": 2000, "BLINK_ON_MS": 150, "BLINK_STEP_MS": 400}
 #: The 16-bit timers' clock-select bits by prescaler (ATmega32U4 datasheet, TCCRnB).
 _CLOCK_SELECT = {1: ("0",), 8: ("1",), 64: ("1", "0"), 256: ("2",), 1024: ("2", "0")}
 _PIN_NAMES = ("DIR1", "STEP1", "ENABLE1", "DIR2", "STEP2", "ENABLE2", "LED")
@@ -240,8 +251,15 @@ def _board_constants(imu_offsets: bool) -> str:
     lines.append(f"// {src.APPENDIX_XI_PINOUT.where}: {src.APPENDIX_XI_PINOUT.quantity}")
     reg = MPU6050_REGISTERS
     for key in ("ADDRESS", "PWR_MGMT_1", "GYRO_CONFIG", "ACCEL_CONFIG", "CONFIG", "ACCEL_XOUT_H", "DEVICE_RESET",
-                "CLOCK_PLL_X"):
+                "CLOCK_PLL_X", "WHO_AM_I"):
         lines.append(f"#define CK_MPU_{key} 0x{reg[key]:02X}")
+    lines.append("// the fail-safe board file's choices (coursekit.views.firmware_source.FAILSAFE)")
+    lines += [f"#define CK_FS_{k} {v}" for k, v in FAILSAFE.items() if not k.startswith("GRAVITY")]
+    lsb = int(src.APPENDIX_XV_IMU_CONFIG.value[2])            # the accelerometer's LSB per g
+    for bound in ("MIN", "MAX"):
+        lines.append(f"#define CK_FS_GRAVITY_{bound}_LSB {lsb * FAILSAFE[f'GRAVITY_{bound}_PERCENT'] // 100}L"
+                     f"  // {FAILSAFE[f'GRAVITY_{bound}_PERCENT']} % of 1 g ({src.APPENDIX_XV_IMU_CONFIG.where}: "
+                     f"{lsb} LSB per g)")
     gyro_fs, accel_fs, _lsb, bandwidth = src.APPENDIX_XV_IMU_CONFIG.value
     lines += [f"// {src.APPENDIX_XV_IMU_CONFIG.where}: {src.APPENDIX_XV_IMU_CONFIG.quantity} = "
               f"{gyro_fs}, {accel_fs}, {_lsb}, {bandwidth}",

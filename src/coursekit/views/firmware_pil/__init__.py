@@ -32,10 +32,7 @@ IMU model (:class:`~coursekit.sim.imu.ImuModel`) at that state:
 
 from __future__ import annotations
 
-import hashlib
 import math
-import shutil
-import subprocess
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
@@ -47,214 +44,16 @@ from coursekit.sim.body import Body, body_for
 from coursekit.sim.imu import ImuModel, specific_force
 from coursekit.sim.twin import FALLEN, Hardware, Scenario, corrected_params
 from coursekit.sources import cintra2021 as src
+from coursekit.views.firmware_pil.harness import (CLOCK_HZ, FORWARD_DIR_LEVEL, HARNESS_SOURCE, TWBR, TWSR, Fault,
+                                                  Harness, Profile, Sample, build_harness, simavr_missing,
+                                                  symbol_range)
 
-__all__ = ["CLOCK_HZ", "FORWARD_DIR_LEVEL", "HARNESS_SOURCE", "Comparison", "Harness", "PilRun", "Profile", "Sample",
+__all__ = ["CLOCK_HZ", "FORWARD_DIR_LEVEL", "HARNESS_SOURCE", "Comparison", "Fault", "Harness", "PilRun", "Profile", "Sample",
            "build_harness", "compare", "full_scale_divisors", "run", "simavr_missing", "symbol_range"]
 
-HARNESS_SOURCE = Path(__file__).with_name("harness.c")
-#: The board's clock (the thesis's Table 5: 16 MHz).
-CLOCK_HZ = 16_000_000
-#: The DIR level with which each motor turns its wheel forward (the robot's wiring; the thesis's
-#: Apêndice XI sets motor 2's DIR opposite to motor 1's, since it is mounted mirrored).
-FORWARD_DIR_LEVEL = (0, 1)
 #: The distance between the two wheels' contact points, m: the chassis's width (Table 3's L); the
 #: thesis gives no track, and the heading is only read for its sign and size.
 TRACK = src.TABLE3_CHASSIS_WIDTH.value
-_SIMAVR_HEADER = Path("/usr/include/simavr/sim_avr.h")
-#: The ATmega32U4's TWI bit rate and status registers (data-space addresses).
-TWBR, TWSR = 0xB8, 0xB9
-
-
-def simavr_missing() -> str | None:
-    """Why the harness cannot be built here (None when it can): gcc and Debian's libsimavr-dev."""
-    if shutil.which("gcc") is None:
-        return "gcc not found (Debian: gcc)"
-    if not _SIMAVR_HEADER.is_file():
-        return f"{_SIMAVR_HEADER} not found (Debian: simavr libsimavr-dev)"
-    return None
-
-
-def build_harness(cache_dir: str | Path) -> Path:
-    """Compile ``harness.c`` against libsimavr into ``cache_dir`` (once per source text)."""
-    missing = simavr_missing()
-    if missing:
-        raise RuntimeError(f"cannot build the PIL harness: {missing}")
-    text = HARNESS_SOURCE.read_bytes()
-    cache = Path(cache_dir)
-    cache.mkdir(parents=True, exist_ok=True)
-    exe = cache / f"pil-harness-{hashlib.sha256(text).hexdigest()[:16]}"
-    if not exe.is_file():
-        tmp = exe.with_suffix(".tmp")
-        proc = subprocess.run(["gcc", "-O2", "-Wall", "-Wextra", "-Werror", "-o", str(tmp), str(HARNESS_SOURCE),
-                               "-lsimavr"], capture_output=True, text=True)
-        if proc.returncode != 0:
-            raise RuntimeError(f"gcc could not build the PIL harness:\n{proc.stderr[-3000:]}")
-        tmp.replace(exe)
-    return exe
-
-
-@dataclass(frozen=True)
-class Sample:
-    """What one ``tick`` of the harness reports: why it stopped (``"sample"``: the firmware started a
-    burst read of the sensors; ``"timeout"``: none within the cycles allowed; ``"crashed"``,
-    ``"done"``), the cycle, the STEP pulses since the last report by motor, DIR level and ENABLE
-    level (``pulses[m][dir][enable]``), the pins' levels now, and running counts."""
-
-    reason: str
-    cycle: int
-    pulses: tuple[tuple[tuple[int, int], tuple[int, int]], tuple[tuple[int, int], tuple[int, int]]]
-    dir_level: tuple[int, int]
-    enable_level: tuple[int, int]
-    led: int
-    bursts: int
-    whoami_reads: int
-    register_writes: int
-    naks: int
-    sensor_awake: bool
-
-    @classmethod
-    def parse(cls, line: str) -> Sample:
-        parts = line.split()
-        if len(parts) != 21 or parts[0] != "tick":
-            raise RuntimeError(f"the PIL harness answered {line!r}")
-        n = [int(p) for p in parts[2:]]
-        c = n[1:9]
-        pulses = (((c[0], c[1]), (c[2], c[3])), ((c[4], c[5]), (c[6], c[7])))
-        return cls(parts[1], n[0], pulses, (n[9], n[10]), (n[11], n[12]), n[13], n[14], n[15], n[16], n[17],
-                   bool(n[18]))
-
-    def wheel_pulses(self, motor: int) -> int:
-        """Pulses that turned ``motor``'s wheel, forward positive: only those sent while its driver
-        was enabled (ENABLE low), signed by the DIR level through :data:`FORWARD_DIR_LEVEL`."""
-        forward = FORWARD_DIR_LEVEL[motor]
-        return self.pulses[motor][forward][0] - self.pulses[motor][1 - forward][0]
-
-    def ignored_pulses(self, motor: int) -> int:
-        """Pulses sent to ``motor`` while its driver was disabled."""
-        return self.pulses[motor][0][1] + self.pulses[motor][1][1]
-
-
-def symbol_range(elf: str | Path, name: str) -> tuple[int, int]:
-    """The byte addresses ``[start, end)`` of function ``name`` in ``elf`` (avr-nm's symbol table)."""
-    nm = shutil.which("avr-nm")
-    if nm is None:
-        raise RuntimeError("avr-nm not found (Debian: binutils-avr, with gcc-avr)")
-    out = subprocess.run([nm, "-S", str(elf)], capture_output=True, text=True, check=True).stdout
-    for line in out.splitlines():
-        parts = line.split()
-        if len(parts) == 4 and parts[3] == name and parts[2] in ("T", "t"):
-            start, size = int(parts[0], 16), int(parts[1], 16)
-            return start, start + size
-    raise ValueError(f"name: no function {name!r} in {elf}")
-
-
-@dataclass(frozen=True)
-class Profile:
-    """Where the cycles went between two ``profile`` commands (harness.c says how they are counted):
-    the sensor reads' bus time (START of the pointer write to STOP), the control computation
-    (the read's STOP to loop()'s first call of ``micros()``), the step timers' interrupts (with the
-    longest single one), and every other interrupt (timer 0's for ``millis()``, the TWI's, USB's)."""
-
-    cycles: int
-    reads: int
-    read_max: int
-    read_sum: int
-    controls: int
-    control_max: int
-    control_sum: int
-    step_isr_cycles: int
-    step_isr_entries: int
-    step_isr_max: int
-    other_isr_cycles: int
-
-    @classmethod
-    def parse(cls, line: str) -> Profile:
-        parts = line.split()
-        if len(parts) != 12 or parts[0] != "profile":
-            raise RuntimeError(f"the PIL harness answered {line!r}")
-        return cls(*(int(p) for p in parts[1:]))
-
-
-class Harness:
-    """The harness as a subprocess: ``with Harness(elf, exe) as h: h.tick(...)``."""
-
-    def __init__(self, elf: str | Path, exe: str | Path, *, startup_cycles: int = 0, absent: bool = False,
-                 wait_pc: tuple[int, int] | None = None) -> None:
-        elf = Path(elf)
-        if not elf.is_file():
-            raise ValueError(f"elf must be a firmware image file, got {str(elf)!r}")
-        validators.integer("startup_cycles", startup_cycles, 0)
-        args = [str(exe), str(elf), "--startup-cycles", str(startup_cycles)] + (["--absent"] if absent else [])
-        if wait_pc is not None:
-            lo, hi = wait_pc
-            if not 0 <= lo < hi:
-                raise ValueError(f"wait_pc must be (start, end) byte addresses, got {wait_pc!r}")
-            args += ["--wait-pc", f"{lo:x}:{hi:x}"]
-        self._proc = subprocess.Popen(args, stdin=subprocess.PIPE, stdout=subprocess.PIPE, stderr=subprocess.PIPE,
-                                      text=True, bufsize=1)
-        while True:                                 # simavr's loader prints its own lines first
-            line = self._readline()
-            if line.startswith("ready"):
-                break
-
-    def _readline(self) -> str:
-        line = self._proc.stdout.readline() if self._proc.stdout else ""
-        if not line:
-            err = self._proc.stderr.read() if self._proc.stderr else ""
-            raise RuntimeError(f"the PIL harness stopped: {err[-2000:]}")
-        return line.strip()
-
-    def _ask(self, command: str) -> str:
-        assert self._proc.stdin is not None
-        self._proc.stdin.write(command + "\n")
-        self._proc.stdin.flush()
-        return self._readline()
-
-    def tick(self, max_cycles: int) -> Sample:
-        validators.integer("max_cycles", max_cycles, 1)
-        return Sample.parse(self._ask(f"tick {max_cycles}"))
-
-    def set_imu(self, words: tuple[int, int, int, int, int, int, int]) -> None:
-        if len(words) != 7 or any(not -32768 <= int(w) <= 32767 for w in words):
-            raise ValueError(f"words must be seven 16-bit values (ax ay az temp gx gy gz), got {words!r}")
-        answer = self._ask("imu " + " ".join(str(int(w)) for w in words))
-        if answer != "ok":
-            raise RuntimeError(f"the PIL harness refused the IMU words: {answer}")
-
-    def profile(self) -> Profile:
-        """Where the cycles went since the last call (the first: since the start)."""
-        return Profile.parse(self._ask("profile"))
-
-    def data(self, address: int) -> int:
-        """One byte of the data space (an I/O register), e.g. TWBR at 0xB8."""
-        validators.integer("address", address, 0)
-        answer = self._ask(f"data {address}").split()
-        if answer[0] != "data":
-            raise ValueError(f"address: the harness answered {' '.join(answer)!r} for {address:#x}")
-        return int(answer[1])
-
-    def registers(self) -> bytes:
-        """The MPU-6050's register file as the firmware left it (128 bytes)."""
-        parts = self._ask("regs").split()
-        return bytes(int(p, 16) for p in parts[1:])
-
-    def close(self) -> None:
-        if self._proc.poll() is None:
-            try:
-                self._ask("quit")
-            except (RuntimeError, BrokenPipeError, OSError):
-                pass
-            try:
-                self._proc.wait(timeout=10)
-            except subprocess.TimeoutExpired:
-                self._proc.kill()
-                self._proc.wait()
-
-    def __enter__(self) -> Harness:
-        return self
-
-    def __exit__(self, *exc: Any) -> None:
-        self.close()
 
 
 @dataclass
@@ -316,13 +115,18 @@ def _words(imu: ImuModel, heading_rate: float, divisors: tuple[int, int]) -> tup
 
 def run(elf: str | Path, scenario: Scenario, hardware: Hardware = Hardware(), *, exe: str | Path,
         body: Body | None = None, startup_cycles: int = 0, absent: bool = False,
-        boot_timeout_s: float = 2.0, profile: bool = False) -> PilRun:
+        boot_timeout_s: float = 2.0, profile: bool = False, fault: Fault | None = None,
+        keep_going: bool = False) -> PilRun:
     """Run the firmware image ``elf`` on the twin's body for ``scenario`` (see the module docstring).
 
     The robot is held still at ``scenario.initial_tilt`` while the firmware boots, and let go at
     ``setup()``'s sensor read; the run ends after ``scenario.duration`` s, when the chassis lies on
     the floor, or when the firmware reads no sensor for three loop periods (a stuck loop). With
-    ``profile``, the run also counts where the cycles went after setup() (:class:`Profile`)."""
+    ``keep_going`` (the fault scenarios: ``absent``, ``fault``, a start-up the firmware must wait
+    out), it goes on to the end of the scenario whatever happens: a robot on the floor stays there,
+    and a period with no sensor read is a row too (the robot is let go at ``boot_timeout_s`` if
+    the firmware never reads the sensor). With ``profile``, the run also counts where the cycles
+    went after setup() (:class:`Profile`)."""
     if not isinstance(scenario, Scenario):
         raise ValueError(f"scenario must be a Scenario, got {type(scenario).__name__}")
     if not isinstance(hardware, Hardware):
@@ -344,12 +148,13 @@ def run(elf: str | Path, scenario: Scenario, hardware: Hardware = Hardware(), *,
                                                   "ign", "period", "raw")}
     samples: list[Sample] = []
     wait_pc = symbol_range(elf, "micros") if profile else None
-    with Harness(elf, exe, startup_cycles=startup_cycles, absent=absent, wait_pc=wait_pc) as h:
+    fell, reason = False, "duration"
+    with Harness(elf, exe, startup_cycles=startup_cycles, absent=absent, wait_pc=wait_pc, fault=fault) as h:
         first = h.tick(int(boot_timeout_s * CLOCK_HZ))           # setup()'s read: the robot is let go
         samples.append(first)
         if profile:
             h.profile()                                           # count from here on
-        if first.reason != "sample":
+        if first.reason != "sample" and not keep_going:
             return PilRun(*(np.zeros(0) for _ in range(11)), fell=False, setup_cycle=first.cycle,
                           reason=f"no sensor read during boot ({first.reason})", registers=h.registers(),
                           samples=samples)
@@ -360,19 +165,25 @@ def run(elf: str | Path, scenario: Scenario, hardware: Hardware = Hardware(), *,
         wheel = np.zeros(2)
         rates = np.zeros(2)
         heading, phi = 0.0, 0.0
-        fell, reason = False, "duration"
+        wait = int((1.5 if keep_going else 3.0) * T * CLOCK_HZ)
         while True:
-            s = h.tick(int(3 * T * CLOCK_HZ))
+            s = h.tick(wait)
             samples.append(s)
-            if s.reason != "sample":
-                reason = f"the firmware read no sensor for {3 * T * 1e3:.0f} ms ({s.reason})"
+            if s.reason != "sample" and not keep_going:
+                reason = f"the firmware read no sensor for {wait / CLOCK_HZ * 1e3:.1f} ms ({s.reason})"
+                break
+            if s.reason in ("crashed", "done"):
+                reason = f"the core stopped ({s.reason})"
                 break
             dt = (s.cycle - last_cycle) / CLOCK_HZ
             last_cycle = s.cycle
             new = np.array([s.wheel_pulses(0), s.wheel_pulses(1)], dtype=float) * rpp / dt
             pitch_rate_old, pitch_rate_new = rates.mean(), new.mean()
             u = (pitch_rate_new - pitch_rate_old) / dt
-            theta, omega, thpp = body.step(theta, omega, u, 0.0, dt)
+            if fell:                                              # on the floor: it stays there
+                thpp = 0.0
+            else:
+                theta, omega, thpp = body.step(theta, omega, u, 0.0, dt)
             wheel += 0.5 * (rates + new) * dt
             phi += 0.5 * (pitch_rate_old + pitch_rate_new) * dt
             heading_rate = p.R * (new[1] - new[0]) / TRACK
@@ -398,10 +209,11 @@ def run(elf: str | Path, scenario: Scenario, hardware: Hardware = Hardware(), *,
             rec["ign"].append((s.ignored_pulses(0), s.ignored_pulses(1)))
             rec["period"].append(dt * CLOCK_HZ)
             rec["raw"].append((words[1], words[2], words[4]))
-            if fell:
+            if fell and not keep_going:
                 reason = "fell"
                 break
             if t >= scenario.duration - 0.5 * T:
+                reason = "fell" if fell else "duration"
                 break
         registers = h.registers()
         counted = h.profile() if profile else None

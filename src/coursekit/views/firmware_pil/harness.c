@@ -19,6 +19,9 @@
  *                starts a new count.
  *   quit
  * Options: harness ELF [--startup-cycles N] [--absent] [--mcu NAME] [--frequency HZ]
+ *          [--whoami V] (the chip's WHO_AM_I answer: 0x68 for an MPU-6050)
+ *          [--vanish-after-cycles N [--return-after-cycles M]] (the sensor stops answering at
+ *          cycle N, a loose wire, and answers again from cycle M)
  *          [--wait-pc LO:HI] (byte addresses of micros(), where loop() waits for its period)
  *          [--step-vectors A,B] (the step timers' compare vectors: 17 and 32 on the 32U4)
  *
@@ -55,6 +58,8 @@ static uint8_t regs[128];
 static uint8_t sensors[N_SENSOR_BYTES];
 static int absent = 0, selected = 0, written = 0, reading_burst = 0, burst_bytes = 0;
 static uint8_t pointer = 0;
+static uint8_t whoami = MPU_ADDRESS;
+static uint64_t vanish_at = 0, return_at = 0;
 static int awake = 0;
 static uint64_t wake_cycle = 0, startup_cycles = 0;
 static volatile int sample_started = 0;
@@ -76,7 +81,7 @@ static uint64_t transaction_start = 0;
 static void reset_registers(void) {
     memset(regs, 0, sizeof regs);
     regs[REG_PWR_MGMT_1] = 0x40;      /* SLEEP after power-up and after a device reset */
-    regs[REG_WHO_AM_I] = MPU_ADDRESS;
+    regs[REG_WHO_AM_I] = whoami;
     awake = 0;
 }
 
@@ -116,7 +121,8 @@ static void twi_hook(avr_irq_t *irq, uint32_t value, void *param) {
     if (v.u.twi.msg & TWI_COND_START) {
         if (!(v.u.twi.addr & 1)) transaction_start = avr->cycle;  /* a write: maybe the pointer's */
         selected = 0; written = 0;
-        if (!absent && (v.u.twi.addr >> 1) == MPU_ADDRESS) {
+        const int gone = vanish_at && avr->cycle >= vanish_at && !(return_at && avr->cycle >= return_at);
+        if (!absent && !gone && (v.u.twi.addr >> 1) == MPU_ADDRESS) {
             selected = v.u.twi.addr;
             avr_raise_irq(mpu_irq + TWI_IRQ_INPUT, avr_twi_irq_msg(TWI_COND_ACK, selected, 1));
             if ((v.u.twi.addr & 1) && pointer == REG_SENSORS) {   /* a read from ACCEL_XOUT_H: a sample */
@@ -233,6 +239,9 @@ int main(int argc, char **argv) {
     for (int i = 2; i < argc; i++) {
         if (!strcmp(argv[i], "--startup-cycles") && i + 1 < argc) startup_cycles = strtoull(argv[++i], NULL, 10);
         else if (!strcmp(argv[i], "--absent")) absent = 1;
+        else if (!strcmp(argv[i], "--whoami") && i + 1 < argc) whoami = (uint8_t)strtoul(argv[++i], NULL, 0);
+        else if (!strcmp(argv[i], "--vanish-after-cycles") && i + 1 < argc) vanish_at = strtoull(argv[++i], NULL, 10);
+        else if (!strcmp(argv[i], "--return-after-cycles") && i + 1 < argc) return_at = strtoull(argv[++i], NULL, 10);
         else if (!strcmp(argv[i], "--mcu") && i + 1 < argc) mcu = argv[++i];
         else if (!strcmp(argv[i], "--frequency") && i + 1 < argc) frequency = (uint32_t)strtoul(argv[++i], NULL, 10);
         else if (!strcmp(argv[i], "--wait-pc") && i + 1 < argc) {

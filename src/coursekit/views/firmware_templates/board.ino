@@ -6,6 +6,20 @@
 // and two 16-bit timers in CTC mode whose compare interrupts emit the STEP pulses of
 // the two A4988 drivers, on the listing's pins. The control routine is control.cpp.
 // No serial port, no Bluetooth commands, no EEPROM: the gains are compiled in.
+//
+// Fail-safe, unlike the listing (each behaviour is a processor-in-the-loop test,
+// tests/test_firmware_pil.py):
+// - every Wire transaction has a timeout (a stuck bus resets the TWI instead of
+//   blocking loop() forever while the timers keep stepping);
+// - the sensor must answer WHO_AM_I; if it does not, the drivers stay disabled and
+//   the LED blinks CK_FS_BLINK_ABSENT times every period, while the sensor is tried again;
+// - after waking the sensor, the firmware waits out its start-up and then for a
+//   reading whose gravity is plausible (a chip still starting reads 0, which would
+//   give an angle of 0 and engage balancing on a robot lying on the floor);
+// - a failed read while running disables both drivers at once (ENABLE high: the
+//   wheels are let go), blinks CK_FS_BLINK_LOST times, and tries the sensor again; when
+//   it answers, the control routine starts afresh (ck_setup), so balancing engages
+//   only through the usual check.
 #include <Arduino.h>
 #include <Wire.h>
 #include <util/delay.h>
@@ -20,48 +34,93 @@ ${BOARD_CONSTANTS}
 #define CK_LOW(port, bit) ((port) &= ~(1 << (bit)))
 
 static unsigned long ck_previous_time = 0;
+static uint8_t ck_fault = 0;                 // 0, or the blink code of the fault
+static unsigned long ck_fault_since = 0;
+static unsigned long ck_last_retry = 0;
 
 // ---------------------------------------------------------------- MPU-6050 (Apendice XV)
-static void ck_mpu_write(uint8_t reg, uint8_t value) {
+// Each transaction reports whether it went through: acknowledged, and no Wire timeout.
+static bool ck_bus_ok(uint8_t status) {
+    if (Wire.getWireTimeoutFlag()) {
+        Wire.clearWireTimeoutFlag();
+        return false;
+    }
+    return status == 0;
+}
+
+static bool ck_mpu_write(uint8_t reg, uint8_t value) {
     Wire.beginTransmission(CK_MPU_ADDRESS);
     Wire.write(reg);
     Wire.write(value);
-    Wire.endTransmission(true);
+    return ck_bus_ok(Wire.endTransmission(true));
 }
 
-static void ck_mpu_write_word(uint8_t reg, int16_t value) {
+static bool ck_mpu_write_word(uint8_t reg, int16_t value) {
     Wire.beginTransmission(CK_MPU_ADDRESS);
     Wire.write(reg);
     Wire.write((uint8_t)(value >> 8));
     Wire.write((uint8_t)value);
-    Wire.endTransmission(true);
+    return ck_bus_ok(Wire.endTransmission(true));
 }
 
-static void ck_mpu_init() {
-    ck_mpu_write(CK_MPU_PWR_MGMT_1, CK_MPU_DEVICE_RESET);      // reset the chip
-    delay(CK_MPU_RESET_MS);
-    ck_mpu_write(CK_MPU_PWR_MGMT_1, CK_MPU_CLOCK_PLL_X);        // wake up, clock from the X gyro
-    ck_mpu_write(CK_MPU_GYRO_CONFIG, CK_MPU_GYRO_FS_SEL);       // gyro full scale
-    ck_mpu_write(CK_MPU_ACCEL_CONFIG, CK_MPU_ACCEL_AFS_SEL);    // accelerometer full scale
-    ck_mpu_write(CK_MPU_CONFIG, CK_MPU_DLPF_CFG);               // digital low-pass filter
-#if CK_MPU_WRITE_OFFSETS
-    const int16_t offsets[6] = CK_MPU_OFFSETS;                   // the thesis's chip's calibration
-    const uint8_t registers[6] = CK_MPU_OFFSET_REGISTERS;
-    for (uint8_t i = 0; i < 6; i++) ck_mpu_write_word(registers[i], offsets[i]);
-#endif
+static bool ck_mpu_read_bytes(uint8_t reg, uint8_t *b, uint8_t n) {
+    Wire.beginTransmission(CK_MPU_ADDRESS);
+    Wire.write(reg);
+    if (!ck_bus_ok(Wire.endTransmission(false))) return false;
+    const uint8_t got = Wire.requestFrom((uint8_t)CK_MPU_ADDRESS, n, (uint8_t)true);
+    if (Wire.getWireTimeoutFlag() || got != n) {
+        Wire.clearWireTimeoutFlag();
+        while (Wire.available()) Wire.read();
+        return false;
+    }
+    for (uint8_t i = 0; i < n; i++) b[i] = Wire.read();
+    return true;
+}
+
+// The sensor is there and is an MPU-6050: WHO_AM_I answers its value.
+static bool ck_mpu_present() {
+    uint8_t id = 0;
+    return ck_mpu_read_bytes(CK_MPU_WHO_AM_I, &id, 1) && id == CK_FS_WHO_AM_I_VALUE;
 }
 
 // getMotion: ACCEL_XOUT_H .. GYRO_ZOUT_L in one burst; the loop needs ay, az and gx.
-static void ck_mpu_read(int16_t *ay, int16_t *az, int16_t *gx) {
+static bool ck_mpu_read(int16_t *ay, int16_t *az, int16_t *gx) {
     uint8_t b[14];
-    Wire.beginTransmission(CK_MPU_ADDRESS);
-    Wire.write(CK_MPU_ACCEL_XOUT_H);
-    Wire.endTransmission(false);
-    Wire.requestFrom((uint8_t)CK_MPU_ADDRESS, (uint8_t)14, (uint8_t)true);
-    for (uint8_t i = 0; i < 14; i++) b[i] = Wire.available() ? Wire.read() : 0;
+    if (!ck_mpu_read_bytes(CK_MPU_ACCEL_XOUT_H, b, 14)) return false;
     *ay = (int16_t)((b[2] << 8) | b[3]);
     *az = (int16_t)((b[4] << 8) | b[5]);
     *gx = (int16_t)((b[8] << 8) | b[9]);
+    return true;
+}
+
+// A still reading's gravity is about 1 g; a chip that has not started yet reads 0.
+static bool ck_plausible(int16_t ay, int16_t az) {
+    const long g2 = (long)ay * ay + (long)az * az;
+    return g2 >= CK_FS_GRAVITY_MIN_LSB * CK_FS_GRAVITY_MIN_LSB && g2 <= CK_FS_GRAVITY_MAX_LSB * CK_FS_GRAVITY_MAX_LSB;
+}
+
+// Reset, wake and configure the sensor, wait out its start-up, and read it until the reading
+// is plausible. False if it is absent, is not an MPU-6050, or never reads plausibly.
+static bool ck_mpu_init(int16_t *ay, int16_t *az, int16_t *gx) {
+    ck_mpu_write(CK_MPU_PWR_MGMT_1, CK_MPU_DEVICE_RESET);      // reset the chip
+    delay(CK_MPU_RESET_MS);
+    if (!ck_mpu_present()) return false;
+    bool ok = ck_mpu_write(CK_MPU_PWR_MGMT_1, CK_MPU_CLOCK_PLL_X);   // wake up, clock from the X gyro
+    ok = ok && ck_mpu_write(CK_MPU_GYRO_CONFIG, CK_MPU_GYRO_FS_SEL);  // gyro full scale
+    ok = ok && ck_mpu_write(CK_MPU_ACCEL_CONFIG, CK_MPU_ACCEL_AFS_SEL);  // accelerometer full scale
+    ok = ok && ck_mpu_write(CK_MPU_CONFIG, CK_MPU_DLPF_CFG);        // digital low-pass filter
+#if CK_MPU_WRITE_OFFSETS
+    const int16_t offsets[6] = CK_MPU_OFFSETS;                   // the thesis's chip's calibration
+    const uint8_t registers[6] = CK_MPU_OFFSET_REGISTERS;
+    for (uint8_t i = 0; ok && i < 6; i++) ok = ck_mpu_write_word(registers[i], offsets[i]);
+#endif
+    if (!ok) return false;
+    delay(CK_FS_STARTUP_MS);                                     // the gyro's start-up
+    for (uint8_t i = 0; i < CK_FS_STARTUP_TRIES; i++) {
+        if (ck_mpu_read(ay, az, gx) && ck_plausible(*ay, *az)) return true;
+        delayMicroseconds(CK_SAMPLE_TIME_US);
+    }
+    return false;
 }
 
 // ---------------------------------------------------------------- the drivers' pins and timers
@@ -91,7 +150,30 @@ void ck_motor_changed(uint8_t motor) {
 }
 
 void ck_balancing_changed(bool balancing) {
+    if (ck_fault) return;                                        // the LED shows the fault's code
     if (balancing) CK_HIGH(CK_LED_PORT, CK_LED_BIT);
+    else CK_LOW(CK_LED_PORT, CK_LED_BIT);
+}
+
+// Both drivers off at once (ENABLE high: the wheels are let go) and no more pulses.
+static void ck_motors_off() {
+    for (uint8_t m = 0; m < 2; m++) {
+        ck_dir[m] = 0;
+        CK_HIGH(m == 0 ? CK_ENABLE1_PORT : CK_ENABLE2_PORT, m == 0 ? CK_ENABLE1_BIT : CK_ENABLE2_BIT);
+    }
+}
+
+static void ck_enter_fault(uint8_t code) {
+    ck_motors_off();
+    if (!ck_fault) ck_fault_since = millis();
+    ck_fault = code;
+}
+
+// The fault's blink code: ``code`` short blinks at the start of every blink period.
+static void ck_blink() {
+    const unsigned long t = (millis() - ck_fault_since) % CK_FS_BLINK_PERIOD_MS;
+    const bool on = t < (unsigned long)ck_fault * CK_FS_BLINK_STEP_MS && t % CK_FS_BLINK_STEP_MS < CK_FS_BLINK_ON_MS;
+    if (on) CK_HIGH(CK_LED_PORT, CK_LED_BIT);
     else CK_LOW(CK_LED_PORT, CK_LED_BIT);
 }
 
@@ -129,9 +211,9 @@ void setup() {
 
     Wire.begin();
     Wire.setClock(CK_I2C_CLOCK);
-    ck_mpu_init();
-    int16_t ay, az, gx;
-    ck_mpu_read(&ay, &az, &gx);
+    Wire.setWireTimeout(CK_FS_I2C_TIMEOUT_US, true);             // a stuck bus resets the TWI
+    int16_t ay = 0, az = 0, gx = 0;
+    if (!ck_mpu_init(&ay, &az, &gx)) ck_enter_fault(CK_FS_BLINK_ABSENT);
     ck_setup(ay, az);
 
     // Timers 1 and 3: CTC on OCRnA, counting at F_CPU / prescaler; longest period, motors stopped.
@@ -157,6 +239,23 @@ void loop() {
     const real_t dt = (now - ck_previous_time) * 1.0e-6;
     ck_previous_time = now;
     int16_t ay, az, gx;
-    ck_mpu_read(&ay, &az, &gx);
+    if (ck_fault) {                                              // no sensor: try it again now and then
+        ck_blink();
+        if (millis() - ck_last_retry >= CK_FS_RETRY_MS) {
+            ck_last_retry = millis();
+            if (ck_mpu_present() && ck_mpu_init(&ay, &az, &gx)) {   // a quick WHO_AM_I first
+                ck_fault = 0;
+                ck_setup(ay, az);                                // start afresh: engage as usual
+                ck_balancing_changed(false);
+                ck_previous_time = micros();
+            }
+        }
+        return;
+    }
+    if (!ck_mpu_read(&ay, &az, &gx)) {                           // the sensor is lost: let go at once
+        ck_enter_fault(CK_FS_BLINK_LOST);
+        ck_last_retry = millis();
+        return;
+    }
     ck_loop(ay, az, gx, dt);
 }
