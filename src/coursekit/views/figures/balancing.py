@@ -217,7 +217,7 @@ def crossover_window_figure(window: Window, crossovers: Mapping[str, float]) -> 
     edges are named above the rows."""
     names = list(crossovers)
     n = len(names)
-    fig, ax = plt.subplots(figsize=(style.WIDTH_IN, 1.0 + 0.45 * (n + 1.5)), layout="constrained")
+    fig, ax = plt.subplots(figsize=(style.WIDTH_IN, 1.0 + 0.46 * (n + 1.5)), layout="constrained")
     ax.axvspan(window.low, window.high, color="C2", alpha=0.15, lw=0)
     pad = {"textcoords": "offset points", "va": "center"}
     ax.axvline(window.pole, color="C3", lw=1.0, ls=":")
@@ -238,7 +238,7 @@ def crossover_window_figure(window: Window, crossovers: Mapping[str, float]) -> 
              for v in (1, 2, 5) if lo <= v * 10.0 ** e <= hi]
     ax.set_xticks(ticks, [f"{v:g}" for v in ticks])
     ax.xaxis.set_minor_formatter(NullFormatter())
-    ax.set_ylim(-0.45, n + 0.95)
+    ax.set_ylim(-0.46, n + 0.95)
     ax.set_yticks([])
     ax.set_xlabel("crossover frequency (rad/s); shaded: the window")
     return fig

@@ -99,7 +99,7 @@ def continuous_loop(*, reference: str = "$R(s)$", error: str = "$E(s)$", control
     words_h = max(height(t) for t in ("reference", "error", command_word, output_word))
     caption_h = max(height(controller_caption), height(plant_caption))
     y_fb = 0.05 + height(feedback_word) + _GAP
-    y = y_fb + 0.14 + words_h + _GAP
+    y = y_fb + 0.13 + words_h + _GAP
     _resize(fig, ax, max(style.WIDTH_IN, ox + 0.05), y + h / 2 + _GAP + caption_h + 0.05)
     r_in = point(ax, "reference", x_in, y, dot=False)
     s = summing_junction(ax, "error", sx, y, {"left": "+", "bottom": "-"})
@@ -151,7 +151,7 @@ def sampled_loop(sample_time: float | None = None) -> Any:
     out = point(ax, "tilt", 0.03, y_low, dot=False)
     smp = block(ax, "sampler", x_s, y_s, "", w=0.36, h=0.36)
     ax.patches[-1].set_edgecolor("none")
-    for xs, ys in (([x_s, x_s], [y_s - 0.18, y_s - 0.07]), ([x_s, x_s - 0.15], [y_s - 0.07, y_s + 0.14]),
+    for xs, ys in (([x_s, x_s], [y_s - 0.18, y_s - 0.07]), ([x_s, x_s - 0.15], [y_s - 0.07, y_s + 0.13]),
                    ([x_s, x_s], [y_s + 0.1, y_s + 0.18])):
         ax.plot(xs, ys, color=_LINE, lw=1.2, gid="sampler-switch", solid_capstyle="butt")
     ax.text(x_s - 0.24, y_s, t_label, ha="right", va="center", fontsize=_FONT, gid="text:sampler")
@@ -301,7 +301,7 @@ def _continuous_state_feedback(gain: str, gain_caption: str, plant: str, plant_c
     sx = nx + 0.22 + 0.2 + _R
     gw = max(width(plant) + 0.36, 1.0)
     gx = sx + _R + max(width(command[0]), width(two(command[1]))) + pad + gw / 2
-    bx = gx + gw / 2 + 0.14
+    bx = gx + gw / 2 + 0.13
     r_in = point(ax, "reference", x_in, y1, dot=False)
     nbar = block(ax, "reference gain", nx, y1, reference[1], w=0.44, h=h, caption=two("reference gain"))
     s = summing_junction(ax, "sum", sx, y1, {"left": "+", "bottom": "-"})

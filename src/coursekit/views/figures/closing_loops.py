@@ -37,7 +37,7 @@ def _legend_as_title(ax: Any, title: str, order: list[str], ncols: int = 2) -> A
     by_label = dict(zip(*reversed(ax.get_legend_handles_labels())))
     return ax.legend([by_label[k] for k in order], order, fontsize=FONT, title=title,
                      title_fontsize=TITLE_FONT, loc="lower center", bbox_to_anchor=(0.5, 1.0), ncols=ncols,
-                     frameon=False, handlelength=1.8, columnspacing=1.2, borderaxespad=0.2)
+                     frameon=False, handlelength=1.75, columnspacing=1.2, borderaxespad=0.2)
 
 
 def chapter04_figure(closing: Closing04) -> Any:
@@ -53,7 +53,7 @@ def chapter04_figure(closing: Closing04) -> Any:
     left.set_xlabel("|K|", fontsize=FONT)
     left.set_ylabel("largest |z|", fontsize=FONT)
     left.set_title("a gain alone, sampled", fontsize=TITLE_FONT)
-    left.legend(fontsize=FONT, loc="upper left", handlelength=1.8)
+    left.legend(fontsize=FONT, loc="upper left", handlelength=1.75)
     right.axhline(40, color="k", lw=0.8, ls=":")
     right.set_ylim(0, 60)
     right.set_xlim(0, 0.3)

@@ -111,7 +111,7 @@ FONT = style.MIN_FONT_PT
 TITLE_FONT = style.MIN_FONT_PT + 1
 #: How far above its lines :func:`figure_growth` lifts the top of each panel (a share of the decades
 #: the lines span): room for the legend in the upper left, clear of lines rising to the right.
-GROWTH_HEADROOM = 0.45
+GROWTH_HEADROOM = 0.46
 
 
 def _plt() -> Any:
@@ -124,7 +124,7 @@ def _plt() -> Any:
 def _legend_above(ax: Any, **kwargs: Any) -> Any:
     """The axes' legend above it, outside the data (these panels' lines never leave the top)."""
     opts = dict(fontsize=FONT, loc="lower center", bbox_to_anchor=(0.5, 1.0), frameon=False,
-                handlelength=1.8, columnspacing=1.2, borderaxespad=0.2)
+                handlelength=1.75, columnspacing=1.2, borderaxespad=0.2)
     return ax.legend(**(opts | kwargs))
 
 

@@ -48,8 +48,8 @@ def filter_sketch() -> Any:
             bbox={"boxstyle": "circle,pad=0.3", "facecolor": "white", "edgecolor": "black"})
     ax.text(9.3, 2.0, r"$\hat\theta$", fontsize=13, va="center")
     arrow = {"arrowstyle": "->", "lw": 1.2, "shrinkA": 0, "shrinkB": 0}
-    ax.annotate("", xy=(3.5, 3.0), xytext=(2.55, 3.0), arrowprops=arrow)
-    ax.annotate("", xy=(3.97, 1.0), xytext=(2.55, 1.0), arrowprops=arrow)
+    ax.annotate("", xy=(3.52, 3.0), xytext=(2.55, 3.0), arrowprops=arrow)
+    ax.annotate("", xy=(3.96, 1.0), xytext=(2.55, 1.0), arrowprops=arrow)
     ax.annotate("", xy=(7.37, 2.16), xytext=(5.8, 2.9), arrowprops=arrow)
     ax.annotate("", xy=(7.37, 1.84), xytext=(5.3, 1.0), arrowprops=arrow)
     ax.annotate("", xy=(9.2, 2.0), xytext=(7.95, 2.0), arrowprops=arrow)

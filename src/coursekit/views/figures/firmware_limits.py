@@ -62,7 +62,7 @@ def windup_figure(runs: Mapping[str, WindupRun], plain: Mapping[str, PlainRun] |
         ax_t.plot([], [], color="0.3", lw=1.0, ls="--", label="same loop, plain linear simulation")
     for sign in (1, -1):
         ax_i.axhline(sign * COMMAND_LIMIT, color="0.5", lw=0.8, ls=":")
-    ax_i.annotate(f"output clamp ±{COMMAND_LIMIT:.0f}", (0.99, COMMAND_LIMIT), xycoords=("axes fraction", "data"),
+    ax_i.annotate(f"output clamp ±{COMMAND_LIMIT:.0f}", (0.985, COMMAND_LIMIT), xycoords=("axes fraction", "data"),
                   xytext=(0, 3), textcoords="offset points", fontsize=fs, va="bottom", ha="right", color="0.3",
                   bbox=dict(fc="white", ec="none", pad=1.0, alpha=0.9), zorder=6)
     ax_t.axhline(0.0, color="0.6", lw=0.6)

@@ -115,7 +115,7 @@ def propeller_sketch(angle_deg: float = DRAW_ANGLE_DEG) -> Any:
     ax.annotate("", xy=(x + off[0], y + off[1]), xytext=off,
                 arrowprops={"arrowstyle": "<->", "color": "0.3", "lw": 1}).set_gid("length")
     _label(ax, (0.68 * x - 0.24 * tx, 0.68 * y - 0.24 * ty), "$L$", "L")
-    _label(ax, (x + 0.14, y - 0.15), "$m$ (arm + motor)", "m", fontsize=11)
+    _label(ax, (x + 0.13, y - 0.15), "$m$ (arm + motor)", "m", fontsize=11)
     _label(ax, (0.06, 0.15), "pivot", "pivot", fontsize=11)
     ax.set_title("The propeller pendulum", fontsize=12)
     _frame(ax)

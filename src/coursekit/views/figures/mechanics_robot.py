@@ -283,9 +283,9 @@ def chassis_fbd(params: TwoWheeledPendulumParams | None = None,
     _force(ax, "P", (0.0, -f), (0.0, f), "$P_D + P_E$", label_at=(0.0, -1.15 * f))
     _force(ax, "m_p g", g, (0.0, -0.8 * f), "$m_p g$",
            label_at=(g[0] + side * 0.1 * f, g[1] - 0.85 * f), ha="left" if side > 0 else "right")
-    _torque(ax, "C", axle, 0.45 * p.H, clockwise=False, text="$C_D + C_E$", start_deg=285.0,
+    _torque(ax, "C", axle, 0.46 * p.H, clockwise=False, text="$C_D + C_E$", start_deg=285.0,
             sweep_deg=60.0, label_scale=1.4)
-    _vertical_and_tilt(ax, axle, 1.1 * p.H, tilt, radius=0.7 * p.H)
+    _vertical_and_tilt(ax, axle, 1.1 * p.H, tilt, radius=0.72 * p.H)
     _label(ax, "l", (g[0] - side * 0.25 * f, g[1] - 0.15 * f), "$l$", _COORD)
     _finish(ax, "Forces on the chassis; x right, y up, torques clockwise")
     return fig
@@ -325,7 +325,7 @@ def small_angle_sketch(params: TwoWheeledPendulumParams | None = None, tilt_deg:
     _label(ax, "l", ((axle[0] + g[0]) / 2 + 0.12 * p.l, (axle[1] + g[1]) / 2 - 0.02 * p.l), "$l$", _COORD)
     _vertical_and_tilt(ax, axle, 1.25 * p.l, tilt, radius=0.55 * p.l)
     _force(ax, "l sin", (axle[0], g[1]), (g[0] - axle[0], 0.0), r"$l\sin\theta_p \approx l\,\theta_p$",
-           label_at=(g[0] / 2, g[1] + 0.14 * p.l), kind="coord", color=_COORD)
+           label_at=(g[0] / 2, g[1] + 0.13 * p.l), kind="coord", color=_COORD)
     # the vertical through the axle runs behind this label: give it a background above the line
     ax.texts[-1].set_bbox({"fc": "white", "ec": "none", "pad": 1.0})
     ax.texts[-1].set_zorder(5)

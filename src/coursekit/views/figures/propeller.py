@@ -163,7 +163,7 @@ def step_figure(loops: Mapping[str, object], t_final: float = 8.0, requirement: 
         ax.set_ylim(*ylim)
     ax.grid(alpha=0.3)
     ax.legend(fontsize=FONT, loc="upper center", bbox_to_anchor=(0.5, -0.2), ncols=ncols, frameon=False,
-              handlelength=1.8, columnspacing=1.2, borderaxespad=0.0)
+              handlelength=1.75, columnspacing=1.2, borderaxespad=0.0)
     return fig
 
 

@@ -271,7 +271,7 @@ def run_figure(run: TwinRun, title: str | None = None, t_max: float | None = Non
     if rpm.size and np.max(rpm) > 0.5 * corner:
         ax_r.axhline(corner, color="C5", lw=0.8, ls=":")
         top = max(top, 1.25 * corner)
-        ax_r.annotate(f"torque falls above {corner:g} RPM", (0.99, corner), xycoords=("axes fraction", "data"),
+        ax_r.annotate(f"torque falls above {corner:g} RPM", (0.985, corner), xycoords=("axes fraction", "data"),
                       xytext=(0, 3), textcoords="offset points", color="C5", ha="right", va="bottom", **on_top)
     ax_r.set_ylabel("|wheel speed| (RPM)", fontsize=fs)
     ax_r.set_ylim(bottom=0.0, top=top)
