@@ -50,8 +50,15 @@ def exe(work: Path) -> Path:
 
 @pytest.fixture(scope="module")
 def design():
+    """The recommended design's options and source. A balance law holds state that a twin run
+    changes (the cascade moves its inner PID's reference), so every twin run below gets a fresh
+    law from :func:`fresh_law`, and the source is rendered from one that never ran."""
     law, options = bl.recommended()
-    return law, options, render_firmware(law, options)
+    return None, options, render_firmware(law, options)
+
+
+def fresh_law():
+    return bl.recommended()[0]
 
 
 @pytest.fixture(scope="module")
@@ -63,8 +70,8 @@ def image(design, work: Path) -> Path:
 
 @pytest.fixture(scope="module")
 def twin(design):
-    law, options, _ = design
-    return twin_run(RELEASE, HARDWARE, options, law=law)
+    _, options, _ = design
+    return twin_run(RELEASE, HARDWARE, options, law=fresh_law())
 
 
 @pytest.fixture(scope="module")
@@ -158,23 +165,23 @@ def _judge(r: pil.PilRun, twin_of_scenario, scenario: Scenario) -> tuple[str, ..
 
 @pytest.mark.parametrize("name", sorted(MUTANTS))
 def test_a_board_code_mutant_fails_the_pil_check(name: str, design, work: Path, exe: Path) -> None:
-    law, options, source = design
+    _, options, source = design
     m = MUTANTS[name]
     files = _mutate(dict(source.files), source.sketch, m)
     report = fb.build_for_board(files, work / "mutants" / name.replace(" ", "_"), cache_dir=work / "objects")
     assert report.ok and report.fits, report.log             # it builds and fits: only the PIL can tell
     r = pil.run(report.elf, m.scenario, HARDWARE, exe=exe)
-    problems = _judge(r, twin_run(m.scenario, HARDWARE, options, law=law), m.scenario)
+    problems = _judge(r, twin_run(m.scenario, HARDWARE, options, law=fresh_law()), m.scenario)
     print(f"\n{name}: {problems[:2]}")
     assert problems, f"the mutant '{name}' passed the PIL check"
 
 
 def test_the_unmutated_image_passes_the_mutants_checks(design, image: Path, exe: Path) -> None:
     """The check of the mutants, on the real image, from both scenarios: it passes."""
-    law, options, _ = design
+    _, options, _ = design
     for scenario in (SHORT, LEANING):
         r = pil.run(image, scenario, HARDWARE, exe=exe)
-        assert _judge(r, twin_run(scenario, HARDWARE, options, law=law), scenario) == ()
+        assert _judge(r, twin_run(scenario, HARDWARE, options, law=fresh_law()), scenario) == ()
 
 
 def test_the_driver_refuses_bad_input(image: Path, exe: Path, tmp_path: Path) -> None:

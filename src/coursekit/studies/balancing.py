@@ -117,10 +117,9 @@ def cascade_design(damping: float = 0.9) -> CascadeDesign:
 
 def options_for(design: str) -> FirmwareOptions:
     """The firmware options each design runs with: the course's engage angle, and motor 1's direction
-    taken from its limited speed as motor 2's is (the listing takes it from the command, so the two
-    wheels can step differently while the speed ramps: ``twip.twin.code.motor1_direction``; the
-    processor-in-the-loop run of the listing's way turns the robot by a degree in 3 s); the
-    listing's gains otherwise."""
+    taken from its limited speed as motor 2's is (the listing takes it from the command, which can
+    disagree in sign with the limited speed while it ramps, and then steps the wheel against its
+    speed: ``twip.twin.code.motor1_direction``); the listing's gains otherwise."""
     base = st.CONFIGS["stability"].with_(engage_angle=COURSE_ENGAGE_ANGLE, motor1_direction="speedMotor1")
     if design == "thesis PID":
         return base.with_(ta_as_printed=False)
