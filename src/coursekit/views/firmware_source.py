@@ -68,6 +68,11 @@ _MPU_RESET_MS = 100
 #: TWI is reset); how long the sensor may be lost before the motors are switched off (one period:
 #: the first failed read disables them), how often a lost sensor is tried again, and the blink codes
 #: of the LED (blinks per 2 s: 2 for no sensor, 3 for a lost one).
+#: The telemetry and command link on Serial1, the USART the thesis's Bluetooth module sits on
+#: (protocol version 1, documented in coursekit.views.firmware_pil.telemetry): a frame of
+#: FRAME_BYTES every EVERY loop periods (50 Hz at 5 ms), the tilt in hundredths of a degree.
+TELEMETRY = {"BAUD": 115200, "SYNC1": 0xA5, "SYNC2": 0x5A, "VERSION": 1, "FRAME_BYTES": 24, "EVERY": 4,
+             "ANGLE_SCALE": 100, "CMD_STOP": ord("S"), "CMD_GO": ord("G")}
 FAILSAFE = {"WHO_AM_I_VALUE": 0x68, "STARTUP_MS": 90, "GRAVITY_MIN_PERCENT": 50, "GRAVITY_MAX_PERCENT": 150,
             "STARTUP_TRIES": 50, "I2C_TIMEOUT_US": 5000, "RETRY_MS": 200, "BLINK_ABSENT": 2, "BLINK_LOST": 3,
             "BLINK_PERIOD_MS": 2000, "BLINK_ON_MS": 150, "BLINK_STEP_MS": 400}
@@ -255,6 +260,7 @@ def _board_constants(imu_offsets: bool) -> str:
         lines.append(f"#define CK_MPU_{key} 0x{reg[key]:02X}")
     lines.append("// the fail-safe board file's choices (coursekit.views.firmware_source.FAILSAFE)")
     lines += [f"#define CK_FS_{k} {v}" for k, v in FAILSAFE.items() if not k.startswith("GRAVITY")]
+    lines += [f"#define CK_TM_{k} {v}" for k, v in TELEMETRY.items()]
     lsb = int(src.APPENDIX_XV_IMU_CONFIG.value[2])            # the accelerometer's LSB per g
     for bound in ("MIN", "MAX"):
         lines.append(f"#define CK_FS_GRAVITY_{bound}_LSB {lsb * FAILSAFE[f'GRAVITY_{bound}_PERCENT'] // 100}L"

@@ -83,6 +83,7 @@ class PilRun:
     samples: list[Sample] = field(default_factory=list, repr=False)
     profile: Profile | None = None
     twi: tuple[int, int] = (0, 0)        # TWBR and TWSR as the firmware left them
+    serial: bytes = b""                  # what the firmware sent on Serial1
 
     @property
     def upright(self) -> bool:
@@ -116,7 +117,7 @@ def _words(imu: ImuModel, heading_rate: float, divisors: tuple[int, int]) -> tup
 def run(elf: str | Path, scenario: Scenario, hardware: Hardware = Hardware(), *, exe: str | Path,
         body: Body | None = None, startup_cycles: int = 0, absent: bool = False,
         boot_timeout_s: float = 2.0, profile: bool = False, fault: Fault | None = None,
-        keep_going: bool = False) -> PilRun:
+        keep_going: bool = False, commands: tuple[tuple[float, bytes], ...] = ()) -> PilRun:
     """Run the firmware image ``elf`` on the twin's body for ``scenario`` (see the module docstring).
 
     The robot is held still at ``scenario.initial_tilt`` while the firmware boots, and let go at
@@ -126,7 +127,9 @@ def run(elf: str | Path, scenario: Scenario, hardware: Hardware = Hardware(), *,
     out), it goes on to the end of the scenario whatever happens: a robot on the floor stays there,
     and a period with no sensor read is a row too (the robot is let go at ``boot_timeout_s`` if
     the firmware never reads the sensor). With ``profile``, the run also counts where the cycles
-    went after setup() (:class:`Profile`)."""
+    went after setup() (:class:`Profile`). ``commands``: ``(t, bytes)`` pairs sent on Serial1 at the
+    first sample at or after ``t`` s from the release (:mod:`~coursekit.views.firmware_pil.telemetry`);
+    what the firmware sends there is in :attr:`PilRun.serial`."""
     if not isinstance(scenario, Scenario):
         raise ValueError(f"scenario must be a Scenario, got {type(scenario).__name__}")
     if not isinstance(hardware, Hardware):
@@ -149,6 +152,8 @@ def run(elf: str | Path, scenario: Scenario, hardware: Hardware = Hardware(), *,
     samples: list[Sample] = []
     wait_pc = symbol_range(elf, "micros") if profile else None
     fell, reason = False, "duration"
+    pending = sorted(commands, key=lambda c: c[0])
+    serial = bytearray()
     with Harness(elf, exe, startup_cycles=startup_cycles, absent=absent, wait_pc=wait_pc, fault=fault) as h:
         first = h.tick(int(boot_timeout_s * CLOCK_HZ))           # setup()'s read: the robot is let go
         samples.append(first)
@@ -198,6 +203,8 @@ def run(elf: str | Path, scenario: Scenario, hardware: Hardware = Hardware(), *,
             words = _words(imu, heading_rate, divisors)
             h.set_imu(words)
             t = (s.cycle - setup_cycle) / CLOCK_HZ
+            while pending and pending[0][0] <= t:
+                h.uart_send(pending.pop(0)[1])
             rec["t"].append(t)
             rec["tilt"].append(theta * deg)
             rec["rate"].append(omega * deg)
@@ -216,13 +223,14 @@ def run(elf: str | Path, scenario: Scenario, hardware: Hardware = Hardware(), *,
                 reason = "fell" if fell else "duration"
                 break
         registers = h.registers()
+        serial += h.uart_read()
         counted = h.profile() if profile else None
         twi = (h.data(TWBR), h.data(TWSR))
     a = {k: np.asarray(v) for k, v in rec.items()}
     return PilRun(a["t"], a["tilt"], a["rate"], a["heading"], a["x"], a["wheel"].reshape(-1, 2),
                   a["en"].reshape(-1, 2).astype(bool), a["led"].astype(bool), a["ign"].reshape(-1, 2),
                   a["period"], a["raw"].reshape(-1, 3), fell, setup_cycle, reason, registers, samples,
-                  counted, twi)
+                  counted, twi, bytes(serial))
 
 
 #: How closely the image must follow the Python twin, degrees of tilt, tick by tick: the worst

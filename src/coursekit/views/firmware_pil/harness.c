@@ -17,6 +17,8 @@
  *   data ADDR    prints one byte of the data space (an I/O register: TWBR is 0xB8 on the 32U4).
  *   profile      prints where the cycles went since the last profile (see print_profile()), and
  *                starts a new count.
+ *   uart         prints the bytes the firmware sent on USART1 (Serial1) since the last uart, in hex.
+ *   send HEX     puts bytes into USART1's receiver, as a host on the serial line would.
  *   quit
  * Options: harness ELF [--startup-cycles N] [--absent] [--mcu NAME] [--frequency HZ]
  *          [--whoami V] (the chip's WHO_AM_I answer: 0x68 for an MPU-6050)
@@ -37,6 +39,7 @@
 
 #include <simavr/avr_ioport.h>
 #include <simavr/avr_twi.h>
+#include <simavr/avr_uart.h>
 #include <simavr/sim_avr.h>
 #include <simavr/sim_elf.h>
 
@@ -67,6 +70,11 @@ static volatile int sample_started = 0;
 static long pulses[2][2][2];          /* [motor][dir level][enable level] */
 static int dir_level[2], enable_level[2], led_level;
 static long bursts = 0, whoami_reads = 0, register_writes = 0, naks = 0;
+/* USART1's output, kept until the driver asks for it */
+#define UART_BUFFER (1 << 20)
+static uint8_t uart_out[UART_BUFFER];
+static size_t uart_len = 0;
+static long uart_dropped = 0;
 /* the profile */
 static uint32_t wait_lo = 0, wait_hi = 0;
 static int step_vector[2] = {17, 32};
@@ -158,6 +166,12 @@ static void step_hook(avr_irq_t *irq, uint32_t value, void *param) {
 static void dir_hook(avr_irq_t *irq, uint32_t value, void *param) { (void)irq; dir_level[(long)param] = value ? 1 : 0; }
 static void enable_hook(avr_irq_t *irq, uint32_t value, void *param) { (void)irq; enable_level[(long)param] = value ? 1 : 0; }
 static void led_hook(avr_irq_t *irq, uint32_t value, void *param) { (void)irq; (void)param; led_level = value ? 1 : 0; }
+
+static void uart_hook(avr_irq_t *irq, uint32_t value, void *param) {
+    (void)irq; (void)param;
+    if (uart_len < UART_BUFFER) uart_out[uart_len++] = (uint8_t)value;
+    else uart_dropped++;
+}
 
 static avr_irq_t *pin_irq(pin_t p) { return avr_io_getirq(avr, AVR_IOCTL_IOPORT_GETIRQ(p.port), p.bit); }
 
@@ -278,6 +292,12 @@ int main(int argc, char **argv) {
         avr_irq_register_notify(pin_irq(ENABLE[m]), enable_hook, (void *)m);
     }
     avr_irq_register_notify(pin_irq(LED), led_hook, NULL);
+    /* USART1 (Serial1): its bytes to the driver, not to simavr's console, and no sleeping on polls */
+    uint32_t flags = 0;
+    avr_ioctl(avr, AVR_IOCTL_UART_GET_FLAGS('1'), &flags);
+    flags &= ~(AVR_UART_FLAG_STDIO | AVR_UART_FLAG_POLL_SLEEP);
+    avr_ioctl(avr, AVR_IOCTL_UART_SET_FLAGS('1'), &flags);
+    avr_irq_register_notify(avr_io_getirq(avr, AVR_IOCTL_UART_GETIRQ('1'), UART_IRQ_OUTPUT), uart_hook, NULL);
     reset_registers();
     printf("ready %s %u\n", mcu, frequency);
     fflush(stdout);
@@ -309,6 +329,19 @@ int main(int argc, char **argv) {
             const unsigned long addr = strtoul(line + 4, NULL, 0);
             if (addr > avr->ramend) { printf("error data address\n"); fflush(stdout); continue; }
             printf("data %u\n", avr->data[addr]); fflush(stdout);
+        } else if (!strncmp(line, "uart", 4)) {
+            printf("uart %ld ", uart_dropped);
+            for (size_t i = 0; i < uart_len; i++) printf("%02x", uart_out[i]);
+            printf("\n"); fflush(stdout);
+            uart_len = 0;
+        } else if (!strncmp(line, "send", 4)) {
+            const char *hex = line + 4;
+            while (*hex == ' ') hex++;
+            avr_irq_t *in = avr_io_getirq(avr, AVR_IOCTL_UART_GETIRQ('1'), UART_IRQ_INPUT);
+            int n = 0;
+            unsigned int byte;
+            while (sscanf(hex, "%2x", &byte) == 1) { avr_raise_irq(in, byte); hex += 2; n++; }
+            printf("sent %d\n", n); fflush(stdout);
         } else if (!strncmp(line, "profile", 7)) {
             print_profile();
         } else if (!strncmp(line, "quit", 4)) {

@@ -227,6 +227,23 @@ class Harness:
             raise ValueError(f"address: the harness answered {' '.join(answer)!r} for {address:#x}")
         return int(answer[1])
 
+    def uart_read(self) -> bytes:
+        """The bytes the firmware sent on Serial1 since the last call."""
+        parts = self._ask("uart").split()
+        if parts[0] != "uart":
+            raise RuntimeError(f"the PIL harness answered {' '.join(parts)[:200]!r}")
+        if int(parts[1]):
+            raise RuntimeError(f"the PIL harness dropped {parts[1]} bytes of Serial1's output")
+        return bytes.fromhex(parts[2]) if len(parts) > 2 else b""
+
+    def uart_send(self, data: bytes) -> None:
+        """Put ``data`` into Serial1's receiver, as a host on the serial line would."""
+        if not isinstance(data, (bytes, bytearray)) or not data or len(data) > 200:
+            raise ValueError(f"data must be 1 to 200 bytes, got {data!r}")
+        answer = self._ask("send " + bytes(data).hex())
+        if answer != f"sent {len(data)}":
+            raise RuntimeError(f"the PIL harness answered {answer!r}")
+
     def registers(self) -> bytes:
         """The MPU-6050's register file as the firmware left it (128 bytes)."""
         parts = self._ask("regs").split()

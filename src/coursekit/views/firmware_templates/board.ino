@@ -20,6 +20,12 @@
 //   wheels are let go), blinks CK_FS_BLINK_LOST times, and tries the sensor again; when
 //   it answers, the control routine starts afresh (ck_setup), so balancing engages
 //   only through the usual check.
+//
+// Telemetry and commands on Serial1 (protocol version CK_TM_VERSION, documented in
+// coursekit.views.firmware_pil.telemetry): a frame every CK_TM_EVERY periods with the
+// time, the estimated tilt, the gyro reading, the command, both step counts and the
+// status; the command CK_TM_CMD_STOP lets go of the wheels and keeps them off,
+// CK_TM_CMD_GO starts the control routine afresh (balancing engages as usual).
 #include <Arduino.h>
 #include <Wire.h>
 #include <util/delay.h>
@@ -35,6 +41,8 @@ ${BOARD_CONSTANTS}
 
 static unsigned long ck_previous_time = 0;
 static uint8_t ck_fault = 0;                 // 0, or the blink code of the fault
+static bool ck_stopped = false;              // stopped by a command
+static uint8_t ck_tm_count = 0;
 static unsigned long ck_fault_since = 0;
 static unsigned long ck_last_retry = 0;
 
@@ -196,6 +204,57 @@ ISR(TIMER3_COMPA_vect) {
     CK_LOW(CK_STEP2_PORT, CK_STEP2_BIT);
 }
 
+// ---------------------------------------------------------------- telemetry and commands
+// One frame, little-endian as the AVR stores it; the checksum is the sum of the bytes from
+// version to status, modulo 256.
+struct __attribute__((packed)) ck_frame {
+    uint8_t sync1, sync2, version, length;
+    uint32_t t_ms;                // millis()
+    int16_t tilt;                 // the estimated tilt, degrees * CK_TM_ANGLE_SCALE
+    int16_t gx;                   // the gyro's raw pitch-rate reading
+    int16_t command;              // control_output, speed units
+    int32_t steps[2];             // steps1, steps2 as the interrupts counted them
+    uint8_t status;               // bit 0 balancing, bit 1 stopped, bits 4-7 the fault's blink code
+    uint8_t checksum;
+};
+static_assert(sizeof(ck_frame) == CK_TM_FRAME_BYTES, "the telemetry frame's size");
+
+static void ck_telemetry(int16_t gx) {
+    ck_frame f;
+    noInterrupts();                                              // the interrupts change them
+    f.steps[0] = ck_steps[0];
+    f.steps[1] = ck_steps[1];
+    interrupts();
+    f.sync1 = CK_TM_SYNC1;
+    f.sync2 = CK_TM_SYNC2;
+    f.version = CK_TM_VERSION;
+    f.length = CK_TM_FRAME_BYTES;
+    f.t_ms = millis();
+    f.tilt = (int16_t)(ck_current_angle * CK_TM_ANGLE_SCALE);
+    f.gx = gx;
+    f.command = (int16_t)ck_control_output;
+    f.status = (ck_balancing ? 1 : 0) | (ck_stopped ? 2 : 0) | (uint8_t)(ck_fault << 4);
+    const uint8_t *bytes = (const uint8_t *)&f;
+    uint8_t sum = 0;
+    for (uint8_t i = 2; i + 1 < sizeof f; i++) sum += bytes[i];
+    f.checksum = sum;
+    if (Serial1.availableForWrite() >= (int)sizeof f) Serial1.write(bytes, sizeof f);   // never wait
+}
+
+static void ck_commands(int16_t ay, int16_t az) {
+    while (Serial1.available() > 0) {
+        const int c = Serial1.read();
+        if (c == CK_TM_CMD_STOP) {
+            ck_stopped = true;
+            ck_motors_off();
+            ck_balancing_changed(false);
+        } else if (c == CK_TM_CMD_GO && ck_stopped) {
+            ck_stopped = false;
+            ck_setup(ay, az);                                    // start afresh: engage as usual
+        }
+    }
+}
+
 // ---------------------------------------------------------------- setup() and loop()
 void setup() {
     CK_OUTPUT(CK_DIR1_DDR, CK_DIR1_BIT);
@@ -209,6 +268,7 @@ void setup() {
     CK_HIGH(CK_ENABLE2_PORT, CK_ENABLE2_BIT);
     CK_LOW(CK_LED_PORT, CK_LED_BIT);
 
+    Serial1.begin(CK_TM_BAUD);
     Wire.begin();
     Wire.setClock(CK_I2C_CLOCK);
     Wire.setWireTimeout(CK_FS_I2C_TIMEOUT_US, true);             // a stuck bus resets the TWI
@@ -257,5 +317,10 @@ void loop() {
         ck_last_retry = millis();
         return;
     }
-    ck_loop(ay, az, gx, dt);
+    ck_commands(ay, az);
+    if (!ck_stopped) ck_loop(ay, az, gx, dt);
+    if (++ck_tm_count >= CK_TM_EVERY) {
+        ck_tm_count = 0;
+        ck_telemetry(gx);
+    }
 }
