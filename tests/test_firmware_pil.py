@@ -219,8 +219,8 @@ from coursekit.views.firmware_pil import budget  # noqa: E402
 
 #: Designs whose worst case is over half the period today (measured; see the closing note of
 #: issue 23): strict, so that a faster image turns the mark into a failure to remove.
-OVER_BUDGET = {"LQR": "its observer and gains take about 26,000 cycles per tick in float32: 53.6 % of the period "
-                      "in the worst case"}
+OVER_BUDGET = {"LQR": "its observer and gains take about 29,500 cycles per tick in float32 (a telemetry frame "
+                      "included): 58.9 % of the period in the worst case"}
 
 
 @pytest.mark.parametrize("design", bl.DESIGNS)
