@@ -22,7 +22,16 @@ module, the plant JSON and axe-core, served by a loopback HTTP server; no book b
 * **dragging**: a zero dragged with the mouse (1280 px) and with touch (390 px, the panels
   stacked, nothing overlapping, nothing wider than the screen), a closed-loop pole dragged
   along its branch sets the gain; screenshots in ``_build/screenshots/explorer_*.png``;
-* **accessibility**: axe-core reports no serious or critical violation, at both widths.
+* **accessibility**: axe-core reports no serious or critical violation, at both widths;
+* **issue 24, item 5**: a refused value ('1e400', a sample time longer than the response or
+  <= 0, an empty box) is named with its allowed range next to its field and never reaches the
+  model; a decimal comma is accepted in every field; markers on one another (the robot's PI
+  zero, hidden closed-loop pole, open-loop pole and plant zero at s = 0) are nested rings of
+  different sizes with a legend note, the design-pole star is drawn above the closed-loop
+  squares (and is black on the canvas), the PD and PI labels overlap no marker (bounding boxes
+  in the page); at 390 px buttons are >= 40 px tall and slider thumbs >= 24 px (measured in the
+  range inputs' shadow tree through CDP); a response that returns to 0 gets no overshoot
+  percentage but a sentence and its peak.
 
 Needs Chromium at ``/usr/bin/chromium`` and the ``playwright`` package; without them the
 browser tests are skipped, except when the ``CI`` environment variable is set (a failure).
@@ -595,3 +604,171 @@ def test_axe_finds_no_serious_violation(open_page: Any, width: int) -> None:
     assert all(v for v, _ in labels), "every control has a visible label"
     canvas = page.locator("canvas.ckx-locus")
     assert canvas.get_attribute("role") == "img" and "Closed-loop poles at K" in canvas.get_attribute("aria-label")
+
+
+# =========================================================================== issue 24, item 5
+
+
+def _field(page: Any, label: str) -> Any:
+    return page.get_by_role("textbox", name=label)
+
+
+@pytest.mark.browser
+def test_refused_values_name_the_field_and_range_and_reach_no_model(open_page: Any) -> None:
+    page = open_page()
+    t_final = ew.plants_data()[0]["defaults"]["t_final"]
+    cases = [("Gain K (= K_d)", "gain", "1e400", "finite"),
+             ("Sample time T (s)", "sample_time", "9", f"at most the response's length, {t_final:g} s"),
+             ("Sample time T (s)", "sample_time", "-0,01", "positive"),
+             ("Sample time T (s)", "sample_time", "", "is empty"),
+             ("PD zero z_PD (zero at s = −z_PD)", "pd_zero", "", "is empty"),
+             ("Maximum overshoot (%)", "overshoot_pct", "100", "between 0 and 100")]
+    for label, name, text, words in cases:
+        before = page.evaluate(f"() => window.harness.model.get('{name}')")
+        box = _field(page, label)
+        box.fill(text)
+        _settle(page)
+        err = page.locator(f"#{box.get_attribute('aria-describedby')}")
+        said = err.inner_text()
+        assert label.split(" (")[0] in said and words in said and "allowed" in said, (text, said)
+        assert box.get_attribute("aria-invalid") == "true"
+        # shown next to the field: the message sits right below its box
+        bb, eb = box.bounding_box(), err.bounding_box()
+        assert 0 <= eb["y"] - (bb["y"] + bb["height"]) < 20, (bb, eb)
+        assert page.evaluate(f"() => window.harness.model.get('{name}')") == before, "nothing sent"
+        assert _api(page, f"api.params().{name}") == before
+        box.fill(repr(before))
+        _settle(page)
+        assert err.inner_text() == "" and box.get_attribute("aria-invalid") == "false"
+
+
+@pytest.mark.browser
+def test_a_decimal_comma_is_accepted_in_every_numeric_field(open_page: Any) -> None:
+    page = open_page()
+    values = {"PD zero z_PD (zero at s = −z_PD)": ("pd_zero", "5,3", 5.3),
+              "PI zero z_PI (zero at s = −z_PI)": ("pi_zero", "0,25", 0.25),
+              "Gain K (= K_d)": ("gain", "-1,5", -1.5),
+              "Sample time T (s)": ("sample_time", "0,01", 0.01),
+              "Maximum overshoot (%)": ("overshoot_pct", "12,5", 12.5),
+              "Settling time, 2 % (s)": ("settling_time", ",75", 0.75)}
+    for label, (name, text, value) in values.items():
+        _field(page, label).fill(text)
+        _settle(page)
+        assert page.evaluate(f"() => window.harness.model.get('{name}')") == value, label
+        assert _api(page, f"api.result().{name if name in ('pd_zero', 'pi_zero', 'gain') else 'flags'}") \
+            is not None
+    assert _message(page) == ""
+    assert _api(page, "api.result().sampled.sample_time") == 0.01
+    checked = page.evaluate("() => ['5,3', '1.5e2', '1,5e-1', '5,,3', '5.3,1', 'abc'].map("
+                            "(t) => window.harness.explorer.checkTyped('gain', t, 2).value ?? null)")
+    assert checked == [5.3, 150.0, 0.15, None, None, None]
+
+
+def _overlap(a: dict[str, float], b: dict[str, float]) -> float:
+    return max(0.0, min(a["x1"], b["x1"]) - max(a["x0"], b["x0"])) * \
+        max(0.0, min(a["y1"], b["y1"]) - max(a["y0"], b["y0"]))
+
+
+@pytest.mark.browser
+@pytest.mark.parametrize("width", [1280, 390])
+def test_stacked_markers_labels_and_the_star_can_all_be_seen(open_page: Any, width: int) -> None:
+    page = open_page(width, 900, touch=width < 600)
+    covered = 0  # star and square pairs drawn on one another
+    for plant in ew.plants_data():
+        page.get_by_role("button", name=plant["label"]).click()
+        _settle(page)
+        drawn = _api(page, "api.drawn()")
+        markers, labels = drawn["markers"], drawn["labels"]
+        res = _api(page, "api.result()")
+        n_expected = (len(res["open_loop_poles"]) + len(res["closed_loop_poles"]) + 2 + 2
+                      + len(res["open_loop_zeros"]) - sum(
+                          1 for z in res["open_loop_zeros"]
+                          if min(abs(complex(*z) - complex(-res[k], 0)) for k in ("pd_zero", "pi_zero"))
+                          <= 1e-6 * max(1.0, abs(complex(*z)))))
+        assert len(markers) == n_expected, plant["id"]
+        for label in labels:  # the PD and PI labels overlap no marker and each other
+            for m in markers:
+                assert _overlap(label, m) == 0.0, (plant["id"], label, m)
+        assert _overlap(labels[0], labels[1]) == 0.0
+        # markers on one another are nested rings of different sizes, and the page says so
+        for m in markers:
+            same = [o for o in markers if o is not m and abs((o["x0"] + o["x1"]) - (m["x0"] + m["x1"])) < 10
+                    and abs((o["y0"] + o["y1"]) - (m["y0"] + m["y1"])) < 10]
+            for o in same:
+                assert abs((o["x1"] - o["x0"]) - (m["x1"] - m["x0"])) >= 4, (plant["id"], m, o)
+        note = page.locator(".ckx-stack").inner_text()
+        if plant["plant"] == "robot":  # the PI zero, hidden closed-loop pole, open-loop pole, plant zero at 0
+            stack = [m for m in markers if m["stacked"] >= 4]
+            kinds = {m["kind"] for m in stack}
+            assert {"PI zero", "closed-loop pole (hidden)", "open-loop pole", "plant zero"} <= kinds, kinds
+            assert "4 at s ≈ 0" in note and "closed-loop pole (hidden)" in note, note
+        # the design-pole star is drawn above every closed-loop square, and is black on the canvas
+        stars = [m for m in markers if m["kind"] == "design pole"]
+        squares = [m for m in markers if m["shape"] == "sq"]
+        under = [(s, q) for s in stars for q in squares if _overlap(s, q) > 0]
+        assert all(s["z"] > q["z"] for s, q in under), (plant["id"], under)
+        covered += len(under)
+        canvas = page.locator("canvas.ckx-locus").bounding_box()
+        px = page.evaluate("""([x, y]) => { const c = window.harness.el.coursekitExplorer.locusCanvas;
+            const k = c.width / c.clientWidth; return [...c.getContext('2d').getImageData(Math.round(x * k),
+            Math.round(y * k), 1, 1).data]; }""",
+                           [(stars[0]["x0"] + stars[0]["x1"]) / 2 - canvas["x"],
+                            (stars[0]["y0"] + stars[0]["y1"]) / 2 - canvas["y"]])
+        assert max(px[:3]) < 60 and px[3] > 200, (plant["id"], px)
+    assert covered >= 1, "at the starting designs a closed-loop square lies under the design pole"
+
+
+@pytest.mark.browser
+def test_phone_buttons_and_slider_thumbs_are_big_enough(open_page: Any) -> None:
+    page = open_page(390, 844, touch=True)
+    heights = page.evaluate("() => [...document.querySelectorAll('.ckx button, .ckx input')]"
+                            ".map((b) => b.getBoundingClientRect().height)")
+    assert len(heights) >= 3 + 12 and min(heights) >= 40, heights  # 3 plants, 6 sliders, 6 boxes
+    # the thumb lives in the range input's user-agent shadow tree: measure it through CDP
+    cdp = page.context.new_cdp_session(page)
+    doc = cdp.send("DOM.getDocument", {"depth": -1, "pierce": True})
+    thumbs: list[int] = []
+
+    def walk(node: dict[str, Any]) -> None:
+        attrs = node.get("attributes", [])
+        if "-webkit-slider-thumb" in attrs or ("id" in attrs and attrs[attrs.index("id") + 1] == "thumb"):
+            thumbs.append(node["nodeId"])
+        for child in node.get("children", []) + node.get("shadowRoots", []):
+            walk(child)
+
+    walk(doc["root"])
+    n_sliders = page.locator(".ckx input[type=range]").count()
+    assert len(thumbs) >= n_sliders == 6
+    for node_id in thumbs:
+        quad = cdp.send("DOM.getBoxModel", {"nodeId": node_id})["model"]["border"]
+        w, h = quad[2] - quad[0], quad[5] - quad[1]
+        assert w >= 24 and h >= 24, (w, h)
+
+
+def _g3(x: float) -> str:
+    """``x`` as the page writes it with 3 significant digits (fmt(x, 3))."""
+    return f"{float(f'{x:.3g}'):g}"
+
+
+@pytest.mark.browser
+def test_overshoot_is_not_a_percentage_when_the_response_returns_to_0(open_page: Any) -> None:
+    page = open_page()
+    status = page.locator(".ckx-status").inner_text()  # the robot's starting design: y ends near 0
+    ref = ew.reference(ew.plants_data()[0], _defaults(ew.plants_data()[0]))
+    assert abs(ref["final_value"]) < 0.05 and ref["overshoot_pct"] > 150
+    peak = max(ref["y"], key=abs)
+    assert "the response returns to 0" in status and "overshoot is not defined" in status
+    assert f"peak {_g3(peak)}" in status, status
+    assert f"{_g3(ref['overshoot_pct'])} %" not in status
+    assert "overshoot is not defined" in page.locator("canvas.ckx-step").get_attribute("aria-label")
+    prop = ew.plants_data()[-1]
+    page.get_by_role("button", name=prop["label"]).click()
+    _settle(page)
+    status = page.locator(".ckx-status").inner_text()
+    ref = ew.reference(prop, _defaults(prop))
+    assert f"overshoot {_g3(ref['overshoot_pct'])} %" in status, status
+    assert "not defined" not in status
+    texts = page.evaluate("""() => [{ overshoot_pct: 20, final_value: 0.049, y: [0, 1.2, -0.3, 0.049] },
+        { overshoot_pct: 20, final_value: 0.051, y: [0, 1.2, 1] },
+        { overshoot_pct: NaN, final_value: NaN, y: [] }].map(window.harness.explorer.overshootText)""")
+    assert "not defined; peak 1.2" in texts[0] and texts[1] == "overshoot 20 %" and texts[2] == "overshoot n/a"

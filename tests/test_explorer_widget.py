@@ -331,6 +331,7 @@ def test_lab_runs_the_same_module_live(chromium):
     key press and a drag on the s-plane move its PD zero, Python reads where the zero was dragged
     to, and a value set in Python moves the page. Every step waits for the state it needs (the
     cell's output area in the page, the widget mounted, a parameter changed), never for a time;
+    a refused value typed in the page ('1e400' as the gain) leaves Python's trait as it was;
     how fast a move redraws is measured by the benchmark, not here."""
     browser = _browser(chromium)
     bench = _lab_bench()
@@ -378,6 +379,18 @@ def test_lab_runs_the_same_module_live(chromium):
             bench.run_cell(page, "w.gain = 2.5", "set-gain")          # Python moves the page
             page.wait_for_function(f"(sel) => ({_API})(sel).params().gain === 2.5", arg=root,
                                    timeout=deadline)
+            # a refused value typed in the page reaches no trait: Python keeps the last good one
+            box = page.locator(f"{root} input[type=text]").nth(2)            # the gain's box
+            box.fill("1e400")
+            page.wait_for_function(f"(sel) => document.querySelectorAll(sel + ' input[type=text]')[2]"
+                                   ".getAttribute('aria-invalid') === 'true'", arg=root, timeout=deadline)
+            assert "not a finite number" in page.locator(f"{root} .ckx-ferr").nth(2).inner_text()
+            bench.run_cell(page, "print(f'gain={w.gain!r}')", "read-gain")
+            page.wait_for_function("() => /gain=/.test(document.querySelector("
+                                   "'[data-bench=read-gain] .jp-OutputArea-output')?.innerText || '')",
+                                   timeout=deadline)
+            text = page.locator("[data-bench=read-gain] .jp-OutputArea-output").first.inner_text()
+            assert text.strip() == "gain=2.5", text
             assert page._ck_errors == []
             assert page.locator(f"{root} .ck-explorer-fallback").count() == 0   # the widget, not the embed
             page.locator(root).screenshot(path=str(_screenshot_dir() / "05_explorer_lab.png"))
@@ -421,3 +434,21 @@ def test_book_page_mounts_every_explorer(chromium, built_book):
             first.screenshot(path=str(_screenshot_dir() / f"05_explorer_book_{name}.png"))
             ctx.close()
 
+
+
+@pytest.mark.parametrize(("name", "bad", "words"), [
+    ("gain", float("1e400"), "finite"), ("sample_time", 9.0, "t_final"),
+    ("sample_time", "1e400", "finite"),
+])
+def test_python_refuses_what_the_page_refuses(name, bad, words):
+    w = ew.RootLocusExplorer(IDS[0])
+    before = getattr(w, name)
+    with pytest.raises(ValueError, match=f"{name}.*{words}|{words}.*{name}"):
+        setattr(w, name, bad)
+    assert getattr(w, name) == before
+    with pytest.raises(ValueError, match=name):
+        ew.RootLocusExplorer(IDS[0], **{name: bad})
+    with pytest.raises(ValueError, match=name):
+        ew.explorer_html(IDS[0], **{name: bad})
+    w.sample_time = PLANTS[0]["defaults"]["t_final"]  # the longest allowed
+    assert w.sample_time == PLANTS[0]["defaults"]["t_final"]

@@ -66,7 +66,8 @@ def start_values(plant: dict[str, Any], values: dict[str, Any]) -> dict[str, flo
     if unknown:
         raise ValueError(f"values must be among {PARAMS}, got {unknown}")
     start = {k: float(plant["defaults"][k]) for k in PARAMS}
-    start.update({k: check_param(k, v) for k, v in values.items()})
+    t_final = plant["defaults"].get("t_final")
+    start.update({k: check_param(k, v, t_final) for k, v in values.items()})
     return start
 
 
@@ -103,6 +104,13 @@ class RootLocusExplorer(anywidget.AnyWidget):
         plants = _plants()
         plant = plant_by_id(plants, plant_id)
         super().__init__(plants=plants, plant_id=plant["id"], **start_values(plant, values))
+
+    @traitlets.validate("sample_time")
+    def _check_sample_time(self, proposal: Any) -> float:
+        # at most the response's length (the page refuses a longer one the same way)
+        plant = plant_by_id(self.plants, self.plant_id or None) if self.plants else None
+        t_final = plant["defaults"].get("t_final") if plant else None
+        return check_param("sample_time", proposal["value"], t_final)
 
     @traitlets.validate("plant_id")
     def _check_plant_id(self, proposal: Any) -> str:

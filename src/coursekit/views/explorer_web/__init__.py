@@ -98,11 +98,13 @@ def plant_by_id(plants: list[dict[str, Any]], plant_id: str | None) -> dict[str,
     return plants[ids.index(plant_id)]
 
 
-def check_param(name: str, value: object) -> float:
+def check_param(name: str, value: object, t_final: float | None = None) -> float:
     """``value`` as a valid float for the explorer's parameter ``name`` (else ValueError naming it).
 
-    The rules the page applies to a typed value: every parameter is a finite number, the
-    sample time and the settling time are positive, the overshoot lies in (0, 100) %.
+    The rules the page applies to a typed value: every parameter is a finite number (so
+    ``1e400``, which overflows to infinity, is refused), the sample time and the settling
+    time are positive, the overshoot lies in (0, 100) %, and with ``t_final`` (the
+    response's length, s) the sample time is at most ``t_final``.
     The zeros and the gain may take any sign, and ``gain = 0`` is allowed (the page says
     that there is then no feedback, as :func:`coursekit.design.explorer.update` flags it).
     """
@@ -111,6 +113,9 @@ def check_param(name: str, value: object) -> float:
         validators.positive(name, v)
     if name == "overshoot_pct" and not 0.0 < v < 100.0:
         raise ValueError(f"overshoot_pct must lie strictly between 0 and 100 (%), got {v}")
+    if name == "sample_time" and t_final is not None and v > t_final:
+        raise ValueError(f"sample_time must lie in (0, {t_final:g}] s (at most the response's "
+                         f"length t_final), got {v}")
     return v
 
 

@@ -732,6 +732,27 @@ export function compute(plant, params) {
   };
 }
 
+// ------------------------------------------------------------------ the overshoot, in words
+
+const FINAL_NEAR_ZERO = 0.05; // a final value below 5 % of the unit reference: "returns to 0"
+
+/**
+ * The overshoot as the status line says it, for a compute() result. The overshoot is measured
+ * against the reference (1); when the response ends near 0 (|final value| < 5 % of the
+ * reference) a percentage against the reference means nothing (the thesis's robot: the plant's
+ * zero at s = 0 takes the output back to 0), so the text says so and gives the peak instead.
+ */
+export function overshootText(res) {
+  if (!Number.isFinite(res.overshoot_pct)) return "overshoot n/a";
+  const fv = res.final_value;
+  if (Number.isFinite(fv) && Math.abs(fv) < FINAL_NEAR_ZERO) {
+    let peak = 0;
+    for (const v of res.y) if (Number.isFinite(v) && Math.abs(v) > Math.abs(peak)) peak = v;
+    return `the response returns to 0 (final value ${fmt(fv, 2)}, under 5 % of the reference): overshoot is not defined; peak ${fmt(peak, 3)}`;
+  }
+  return `overshoot ${fmt(res.overshoot_pct, 3)} %`;
+}
+
 // ------------------------------------------------------------------ the page: models
 
 const PARAM_NAMES = ["pd_zero", "pi_zero", "gain", "sample_time", "overshoot_pct", "settling_time"];
@@ -785,7 +806,7 @@ const CSS = `
 .ckx *{box-sizing:border-box}
 .ckx-top{display:flex;flex-wrap:wrap;gap:6px 12px;align-items:center;margin:0 0 6px}
 .ckx-group{display:flex;flex-wrap:wrap;gap:6px;align-items:center}
-.ckx button{font:inherit;min-height:44px;padding:4px 10px;border:1px solid #5a5a5a;border-radius:4px;background:#fff;color:#1b1b1b;cursor:pointer;white-space:normal;text-align:center}
+.ckx button{font:inherit;min-height:44px;height:auto;padding:4px 10px;border:1px solid #5a5a5a;border-radius:4px;background:#fff;color:#1b1b1b;cursor:pointer;white-space:normal;text-align:center}
 .ckx button[aria-pressed="true"]{background:#1f4e8c;border-color:#1f4e8c;color:#fff}
 .ckx button:focus-visible,.ckx input:focus-visible,.ckx canvas:focus-visible{outline:2px solid #c05000;outline-offset:2px}
 .ckx-title{margin:0 0 6px;font-size:13px;color:#333}
@@ -794,6 +815,8 @@ const CSS = `
 .ckx-panel{margin:0;min-width:0}
 .ckx-panel figcaption{font-size:13px;font-weight:600;margin:0 0 3px}
 .ckx-legend{font-size:12px;font-weight:400;color:#333;display:flex;flex-wrap:wrap;gap:2px 10px;margin:3px 0 0}
+.ckx-stack{display:block;font-size:12px;font-weight:400;color:#333}
+.ckx-stack:empty{display:none}
 .ckx-sw{display:inline-block;width:14px;height:3px;vertical-align:middle;margin-right:4px}
 .ckx canvas{display:block;width:100%;height:300px;border:1px solid #bbb;border-radius:3px;background:#fff}
 .ckx.ckx-narrow canvas{height:250px}
@@ -801,7 +824,13 @@ const CSS = `
 .ckx-controls{display:grid;grid-template-columns:max-content minmax(80px,1fr) 8em;gap:6px 10px;align-items:center;margin:10px 0 4px}
 .ckx.ckx-narrow .ckx-controls{grid-template-columns:minmax(0,1fr) 7em}
 .ckx.ckx-narrow .ckx-lab{grid-column:1/-1;margin-bottom:-4px}
-.ckx-controls input[type=range]{width:100%;margin:0;height:40px}
+.ckx-controls input[type=range]{width:100%;margin:0;height:40px;-webkit-appearance:none;appearance:none;background:transparent;cursor:pointer}
+.ckx-controls input[type=range]::-webkit-slider-runnable-track{height:6px;background:#c4c4c4;border-radius:3px}
+.ckx-controls input[type=range]::-webkit-slider-thumb{-webkit-appearance:none;appearance:none;width:28px;height:28px;margin-top:-11px;border-radius:50%;background:#1f4e8c;border:2px solid #fff;box-shadow:0 0 0 1px #1f4e8c}
+.ckx-controls input[type=range]::-moz-range-track{height:6px;background:#c4c4c4;border-radius:3px}
+.ckx-controls input[type=range]::-moz-range-thumb{width:28px;height:28px;border-radius:50%;background:#1f4e8c;border:2px solid #fff}
+.ckx-ferr{grid-column:1/-1;margin:-2px 0 2px;color:#a00018;font-weight:600;font-size:13px;overflow-wrap:anywhere}
+.ckx-ferr:empty{display:none}
 .ckx-controls input[type=text]{width:100%;font:inherit;font-size:16px;min-height:40px;padding:2px 4px;border:1px solid #5a5a5a;border-radius:3px}
 .ckx-controls input[aria-invalid="true"]{border:2px solid #b00020;background:#fff0f0}
 .ckx-status{margin:6px 0 2px;font-variant-numeric:tabular-nums;overflow-wrap:anywhere}
@@ -874,9 +903,25 @@ function frame(ctx, w, h, view, xTitle, yTitle) {
 
 function clip(v) { return Math.max(-1e5, Math.min(1e5, v)); }
 
-function marker(ctx, kind, x, y, color, size = 5) {
+const STACK_PX = 5;  // markers closer than this (px) are drawn as one stack of nested rings
+// where a PID label may go, tried in turn: (dx, dy) in label half-widths and rows from the handle
+const LABEL_SPOTS = [[0, -2], [0, -3], [-1, -2], [1, -2], [0, 1], [-1, 1], [1, 1], [-1.6, -1], [1.6, -1], [0, -4], [0, 2], [-2, -3], [2, -3], [0, -5], [0, 3]];
+
+function markerRadius(kind, size) { // half the side of the square the marker covers (px)
+  if (kind === "star") return 1.3 * size + 1;
+  if (kind === "dot") return size + 2.5;
+  return size + 1;
+}
+
+function marker(ctx, kind, x, y, color, size = 5, ring = false) {
   ctx.strokeStyle = color; ctx.fillStyle = color; ctx.lineWidth = 2;
   ctx.beginPath();
+  if (ring && kind !== "x") { // a marker under others: its outline only, larger
+    if (kind === "sq") ctx.rect(x - size, y - size, 2 * size, 2 * size);
+    else ctx.arc(x, y, size, 0, 2 * Math.PI);
+    ctx.stroke();
+    return;
+  }
   if (kind === "x") { ctx.moveTo(x - size, y - size); ctx.lineTo(x + size, y + size); ctx.moveTo(x - size, y + size); ctx.lineTo(x + size, y - size); ctx.stroke(); }
   else if (kind === "o") { ctx.arc(x, y, size, 0, 2 * Math.PI); ctx.stroke(); }
   else if (kind === "dot") { ctx.arc(x, y, size + 1.5, 0, 2 * Math.PI); ctx.fill(); ctx.lineWidth = 1.5; ctx.strokeStyle = "#fff"; ctx.stroke(); }
@@ -916,9 +961,44 @@ function shown(v, digits) { // the text a number box shows: exact for typed valu
 }
 
 function parseTyped(text) {
+  // a typed number: a decimal point or a decimal comma ("5,3" = 5.3, as typed in Brazil),
+  // an exponent, a leading minus sign (- or \u2212); NaN if it is not a number
   const s = String(text).trim().replace(/^\u2212/, "-");
-  if (!/^[-+]?(\d+\.?\d*|\.\d+)(e[-+]?\d+)?$/i.test(s)) return NaN;
-  return Number(s);
+  if (!/^[-+]?(\d+[.,]?\d*|[.,]\d+)(e[-+]?\d+)?$/i.test(s)) return NaN;
+  return Number(s.replace(",", "."));
+}
+
+/**
+ * The allowed range of a field, in words, and whether v lies in it (t_final: the response's length).
+ */
+function allowed(name, tFinal) {
+  if (name === "sample_time") return [`positive and at most the response's length, ${fmt(tFinal)} s`, (v) => v > 0 && v <= tFinal];
+  if (name === "overshoot_pct") return ["between 0 and 100, both excluded", (v) => v > 0 && v < 100];
+  if (name === "settling_time") return ["positive", (v) => v > 0];
+  return ["any finite number", () => true];
+}
+
+function allowedWords(name, plant) { // the allowed range, and for a free number the slider's span
+  const words = allowed(name, plant ? plant.defaults.t_final : Infinity)[0];
+  const r = plant && plant.ranges && plant.ranges[name];
+  return r && words === "any finite number" ? `${words}; the slider spans ${fmt(r.min)} to ${fmt(r.max)}` : words;
+}
+
+/**
+ * A value typed in the box of field name, checked: {value} or {error} (naming the field and its
+ * allowed range; with plant, the slider's span of a free number too). Exported for the tests.
+ */
+export function checkTyped(name, text, tFinal, plant = null) {
+  const label = LABELS[name] || name;
+  const ok = allowed(name, tFinal)[1];
+  const words = plant ? allowedWords(name, plant) : allowed(name, tFinal)[0];
+  const t = String(text ?? "").trim();
+  if (!t) return { error: `${label} is empty: type a number (allowed: ${words}).` };
+  const v = parseTyped(t);
+  if (Number.isNaN(v)) return { error: `${label}: "${t}" is not a number (allowed: ${words}; a decimal comma is fine).` };
+  if (!Number.isFinite(v)) return { error: `${label}: ${t} is too large, not a finite number (allowed: ${words}).` };
+  if (!ok(v)) return { error: `${label}: ${t} is out of range (allowed: ${words}).` };
+  return { value: v };
 }
 
 /**
@@ -953,9 +1033,10 @@ export function mount(el, model) {
   const locusCanvas = h("canvas", { class: "ckx-locus", role: "img", tabindex: "0", "aria-label": "root locus" });
   const stepCanvas = h("canvas", { class: "ckx-step", role: "img", tabindex: "0", "aria-label": "step response" });
   const legend = (items) => h("span", { class: "ckx-legend" }, ...items.map(([c, t]) => h("span", {}, h("span", { class: "ckx-sw", style: `background:${c}` }), t)));
+  const stackNote = h("span", { class: "ckx-stack" });
   root.append(h("div", { class: "ckx-panels" },
     h("figure", { class: "ckx-panel" }, h("figcaption", {}, "Root locus on the s-plane: drag a PID zero or a closed-loop pole",
-      legend([[COLORS.pd, "PD zero"], [COLORS.pi, "PI zero"], [COLORS.cl, "closed-loop poles at K"], [COLORS.pole, "open-loop poles ×"], ["#000", "design pole ★"], ["rgba(46,160,67,0.45)", "requirement region"]])), locusCanvas),
+      legend([[COLORS.pd, "PD zero"], [COLORS.pi, "PI zero"], [COLORS.cl, "closed-loop poles at K"], [COLORS.pole, "open-loop poles ×"], ["#000", "design pole ★"], ["rgba(46,160,67,0.45)", "requirement region"]]), stackNote), locusCanvas),
     h("figure", { class: "ckx-panel" }, h("figcaption", {}, "Closed-loop response to a unit reference step",
       legend([[COLORS.step, "continuous loop"], [COLORS.sampled, "sampled loop (ZOH)"], ["#777", "reference and 2 % band"]])), stepCanvas)));
 
@@ -965,9 +1046,10 @@ export function mount(el, model) {
   for (const name of PARAM_NAMES) {
     const lab = h("span", { id: `${uid}-${name}-l`, class: "ckx-lab", text: LABELS[name] });
     const slider = h("input", { type: "range", step: "any", "aria-labelledby": `${uid}-${name}-l` });
-    const box = h("input", { type: "text", inputmode: "decimal", spellcheck: "false", autocomplete: "off", "aria-labelledby": `${uid}-${name}-l` });
-    controls.append(lab, slider, box);
-    inputs[name] = { slider, box };
+    const box = h("input", { type: "text", inputmode: "decimal", spellcheck: "false", autocomplete: "off", "aria-labelledby": `${uid}-${name}-l`, "aria-describedby": `${uid}-${name}-e` });
+    const err = h("p", { id: `${uid}-${name}-e`, class: "ckx-ferr", role: "alert" });
+    controls.append(lab, slider, box, err);
+    inputs[name] = { slider, box, err };
   }
   const status = h("p", { class: "ckx-status", "aria-live": "polite" });
   const message = h("p", { class: "ckx-msg", role: "status" });
@@ -1027,6 +1109,9 @@ export function mount(el, model) {
   }
 
   // --- messages
+  function showFieldErrors() { // each refused value's message next to its field
+    for (const n of PARAM_NAMES) { const t = fieldErrors[n] || ""; if (inputs[n].err.textContent !== t) inputs[n].err.textContent = t; }
+  }
   function showMessage() {
     let text = "", cls = "";
     const bad = PARAM_NAMES.filter((n) => fieldErrors[n]);
@@ -1077,7 +1162,6 @@ export function mount(el, model) {
       }
       ctx.stroke();
     });
-    for (const p of res.open_loop_poles) if (isFiniteC(p)) marker(ctx, "x", X(p[0]), Y(p[1]), COLORS.pole);
     const pidZeros = [[-res.pd_zero, 0], [-res.pi_zero, 0]];
     const plantZeros = [...res.open_loop_zeros];
     for (const pz of pidZeros) { // the PID zeros are drawn as handles; the others as circles
@@ -1085,17 +1169,69 @@ export function mount(el, model) {
       plantZeros.forEach((z, i) => { const d = Math.hypot(z[0] - pz[0], z[1] - pz[1]); if (d < dj) { dj = d; j = i; } });
       if (j >= 0 && dj <= 1e-6 * Math.max(1, cabs(pz))) plantZeros.splice(j, 1);
     }
-    for (const z of plantZeros) if (isFiniteC(z)) marker(ctx, "o", X(z[0]), Y(z[1]), COLORS.pole);
-    marker(ctx, "star", X(res.design_pole[0]), Y(res.design_pole[1]), "#000", 6);
-    marker(ctx, "star", X(res.design_pole[0]), Y(-res.design_pole[1]), "#000", 6);
-    for (const p of res.closed_loop_poles) if (isFiniteC(p)) marker(ctx, "sq", X(p[0]), Y(p[1]), COLORS.cl, 4.5);
+    // the markers, in layers (later on top): open-loop poles, plant zeros, closed-loop poles,
+    // the design pole (above the closed-loop squares), the two PID handles
+    const items = [];
+    const add = (kind, shape, z, color, size) => { if (isFiniteC(z)) items.push({ kind, shape, z, x: X(z[0]), y: Y(z[1]), color, size, layer: items.length }); };
+    for (const p of res.open_loop_poles) add("open-loop pole", "x", p, COLORS.pole, 5);
+    for (const z of plantZeros) add("plant zero", "o", z, COLORS.pole, 5);
+    const hiddenLeft = res.hidden_poles.slice();
+    for (const p of res.closed_loop_poles) {
+      const j = hiddenLeft.findIndex((q) => Math.hypot(q[0] - p[0], q[1] - p[1]) <= 1e-6 * Math.max(1, cabs(p)));
+      if (j >= 0) hiddenLeft.splice(j, 1);
+      add(j >= 0 ? "closed-loop pole (hidden)" : "closed-loop pole", "sq", p, COLORS.cl, 4.5);
+    }
+    add("design pole", "star", res.design_pole, "#000", 6);
+    add("design pole", "star", [res.design_pole[0], -res.design_pole[1]], "#000", 6);
+    add("PD zero", "dot", pidZeros[0], COLORS.pd, 6);
+    add("PI zero", "dot", pidZeros[1], COLORS.pi, 6);
+    // markers drawn within STACK_PX of one another are one stack: the top one at its size,
+    // each one under it as a larger ring, so that every one of them stays visible
+    const stacks = [];
+    for (const it of items) {
+      const st = stacks.find((g) => Math.hypot(g[0].x - it.x, g[0].y - it.y) <= STACK_PX);
+      if (st) st.push(it); else stacks.push([it]);
+    }
+    const drawn = [];
+    stacks.sort((a, b) => a[a.length - 1].layer - b[b.length - 1].layer);
+    for (const st of stacks) {
+      const n = st.length;
+      st.forEach((it, i) => { // i = 0 is the lowest layer: the largest ring
+        const rank = n - 1 - i;
+        const size = rank ? Math.max(it.size, 6) + 4 * rank : it.size;
+        marker(ctx, it.shape, it.x, it.y, it.color, size, rank > 0);
+        const r = markerRadius(it.shape, size);
+        drawn.push({ kind: it.kind, shape: it.shape, stacked: n, size, x0: it.x - r, x1: it.x + r, y0: it.y - r, y1: it.y + r, z: drawn.length });
+      });
+    }
+    // the PD and PI labels: the first place around the handle that overlaps no marker
     ctx.font = "bold 11px system-ui,sans-serif"; ctx.textAlign = "center"; ctx.textBaseline = "bottom";
+    const labels = [];
+    const overlap = (a, b) => Math.max(0, Math.min(a.x1, b.x1) - Math.max(a.x0, b.x0)) * Math.max(0, Math.min(a.y1, b.y1) - Math.max(a.y0, b.y0));
     for (const [z, c, t] of [[pidZeros[0], COLORS.pd, "PD"], [pidZeros[1], COLORS.pi, "PI"]]) {
-      marker(ctx, "dot", X(z[0]), Y(0), c, 6);
-      ctx.fillStyle = c; ctx.fillText(t, X(z[0]), Y(0) - 10 - (t === "PI" ? 12 : 0));
+      const x = X(z[0]), y = Y(0), tw = ctx.measureText(t).width, th = 11;
+      let best = null, bestCost = Infinity;
+      for (const [dx, dy] of LABEL_SPOTS) {
+        const cx = x + dx * (tw / 2 + 9), cy = y + dy * 13 + th / 2; // box centre
+        const box = { x0: cx - tw / 2 - 1, x1: cx + tw / 2 + 1, y0: cy - th / 2 - 1, y1: cy + th / 2 + 1 };
+        let cost = 0;
+        for (const m of drawn) cost += overlap(box, m);
+        for (const l of labels) cost += overlap(box, l);
+        if (box.x0 < f.L || box.x1 > w - f.R || box.y0 < f.T || box.y1 > h2 - f.B) cost += 1e3;
+        if (cost < bestCost) { bestCost = cost; best = box; }
+        if (cost === 0) break;
+      }
+      ctx.fillStyle = c; ctx.fillText(t, (best.x0 + best.x1) / 2, best.y1 - 1);
+      labels.push({ text: t, ...best });
     }
     ctx.restore();
-    lastFrame.locus = { ...f, view: { ...view }, w, h: h2 };
+    const notes = stacks.filter((st) => st.length > 1).map((st) => {
+      const kinds = st.slice().reverse().map((it) => it.kind);
+      return `${st.length} at s ≈ ${fmtC(st[0].z)} (${kinds.join(", ")}), drawn as nested rings`;
+    });
+    const note = notes.length ? `Stacked markers: ${notes.join("; ")}.` : "";
+    if (stackNote.textContent !== note) stackNote.textContent = note;
+    lastFrame.locus = { ...f, view: { ...view }, w, h: h2, markers: drawn, labels };
   }
 
   function drawStep(res) {
@@ -1145,10 +1281,11 @@ export function mount(el, model) {
     const loop = res.stable ? "stable" : res.io_stable ? "stable from reference to output, but a hidden pole is not" : "UNSTABLE";
     const s = res.sampled;
     const [kp, ki, kd] = res.pid_gains;
-    status.textContent = `Closed loop ${loop}: overshoot ${Number.isFinite(res.overshoot_pct) ? fmt(res.overshoot_pct, 3) + " %" : "n/a"}, settling time (2 %) ${Number.isFinite(res.settling_time) ? fmt(res.settling_time, 3) + " s" : (Number.isNaN(res.settling_time) ? "n/a" : "never (within the plot)")}, steady-state error ${fmt(res.steady_state_error, 3)}, angle deficiency at the design pole ${fmt(res.angle_deficiency_deg, 4)}°. Sampled at T = ${fmt(1e3 * s.sample_time, 4)} ms (zero-order hold): largest |z| = ${fmt(s.radius, 4)}, ${s.stable ? "stable" : "UNSTABLE"}. PID: Kp = ${fmt(kp)}, Ki = ${fmt(ki)}, Kd = ${fmt(kd)}.`;
+    const os = overshootText(res);
+    status.textContent = `Closed loop ${loop}: ${os}, settling time (2 %) ${Number.isFinite(res.settling_time) ? fmt(res.settling_time, 3) + " s" : (Number.isNaN(res.settling_time) ? "n/a" : "never (within the plot)")}, steady-state error ${fmt(res.steady_state_error, 3)}, angle deficiency at the design pole ${fmt(res.angle_deficiency_deg, 4)}°. Sampled at T = ${fmt(1e3 * s.sample_time, 4)} ms (zero-order hold): largest |z| = ${fmt(s.radius, 4)}, ${s.stable ? "stable" : "UNSTABLE"}. PID: Kp = ${fmt(kp)}, Ki = ${fmt(ki)}, Kd = ${fmt(kd)}.`;
     flagList.replaceChildren(...res.flags.map((t) => h("li", { text: t })));
     locusCanvas.setAttribute("aria-label", `Root locus of ${plant.label} for ${res.gain_sign > 0 ? "positive" : "negative"} gains. Closed-loop poles at K = ${fmt(res.gain)}: ${cl}. PD zero at s = ${fmt(-res.pd_zero)}, PI zero at s = ${fmt(-res.pi_zero)}. Design pole ${fmtC(res.design_pole)}; requirement region: damping ratio at least ${fmt(res.zeta_min, 3)}, real part at most ${fmt(res.sigma_max, 3)}.`);
-    stepCanvas.setAttribute("aria-label", `Step responses of ${plant.label}: continuous loop ${loop}, overshoot ${Number.isFinite(res.overshoot_pct) ? fmt(res.overshoot_pct, 3) + " %" : "n/a"}, settling time ${Number.isFinite(res.settling_time) ? fmt(res.settling_time, 3) + " s" : "not reached"}, steady-state error ${fmt(res.steady_state_error, 3)}; sampled loop at ${fmt(1e3 * s.sample_time, 4)} ms ${s.stable ? "stable" : "unstable"} (largest |z| = ${fmt(s.radius, 4)}).`);
+    stepCanvas.setAttribute("aria-label", `Step responses of ${plant.label}: continuous loop ${loop}, ${os}, settling time ${Number.isFinite(res.settling_time) ? fmt(res.settling_time, 3) + " s" : "not reached"}, steady-state error ${fmt(res.steady_state_error, 3)}; sampled loop at ${fmt(1e3 * s.sample_time, 4)} ms ${s.stable ? "stable" : "unstable"} (largest |z| = ${fmt(s.radius, 4)}).`);
   }
 
   function render() {
@@ -1165,6 +1302,7 @@ export function mount(el, model) {
     } catch (err) {
       computeError = `Could not update: ${err.message}. The plots show the last valid design.`;
     }
+    showFieldErrors();
     showMessage();
     const t1 = performance.now();
     const rec = { update_ms: t1 - t0, latency_ms: pendingSince === null ? t1 - t0 : t1 - pendingSince,
@@ -1197,19 +1335,16 @@ export function mount(el, model) {
       setParam(name, Math.min(Math.max(params[name] + k * r.step, r.min), r.max));
     });
     const typed = () => {
-      const v = parseTyped(box.value);
-      if (Number.isNaN(v)) {
-        fieldErrors[name] = `${LABELS[name]}: "${box.value}" is not a number; the explorer keeps ${shown(params[name], 12)}.`;
-      } else if (name === "sample_time" && !(v > 0)) {
-        fieldErrors[name] = `${LABELS[name]}: must be positive (got ${box.value}); the explorer keeps ${shown(params[name], 12)}.`;
-      } else if ((name === "overshoot_pct" && !(v > 0 && v < 100)) || (name === "settling_time" && !(v > 0))) {
-        fieldErrors[name] = `${LABELS[name]}: ${box.value} is out of range (${name === "overshoot_pct" ? "between 0 and 100" : "positive"}); the explorer keeps ${shown(params[name], 12)}.`;
-      } else {
-        params[name] = v; delete fieldErrors[name];
-        syncInput(name); write(name, v); schedule();
+      // a refused value is not sent to the model (Python keeps its last good value)
+      const got = checkTyped(name, box.value, plant ? plant.defaults.t_final : Infinity, plant);
+      if ("value" in got) {
+        params[name] = got.value; delete fieldErrors[name];
+        syncInput(name); write(name, got.value); showFieldErrors(); schedule();
         return;
       }
+      fieldErrors[name] = `${got.error} The explorer keeps ${shown(params[name], 12)}.`;
       box.setAttribute("aria-invalid", "true");
+      showFieldErrors();
       showMessage();
     };
     box.addEventListener("input", typed);
@@ -1219,7 +1354,7 @@ export function mount(el, model) {
       if (!k || !Number.isFinite(params[name])) return;
       ev.preventDefault();
       const v = params[name] + k * range(name).step;
-      if (name === "sample_time" && !(v > 0)) return;
+      if (!allowed(name, plant ? plant.defaults.t_final : Infinity)[1](v)) return;
       setParam(name, v, 10);
       box.value = shown(v, 10);
     });
@@ -1363,6 +1498,11 @@ export function mount(el, model) {
   const api = {
     timings, params: () => ({ ...params }), result: () => last, render,
     plant: () => plant, view: () => view && { ...view }, locusCanvas, stepCanvas,
+    drawn() { // the locus's markers and PID labels as boxes in page (client) coordinates
+      const r = locusCanvas.getBoundingClientRect(), fr = lastFrame.locus;
+      const move = (b) => ({ ...b, x0: r.left + b.x0, x1: r.left + b.x1, y0: r.top + b.y0, y1: r.top + b.y1 });
+      return { markers: fr.markers.map(move), labels: fr.labels.map(move) };
+    },
     toClient(re, im) {
       const r = locusCanvas.getBoundingClientRect(), { X, Y } = lastFrame.locus;
       return { x: r.left + X(re), y: r.top + Y(im) };
