@@ -304,3 +304,21 @@ def test_requirement_region():
     inside = in_region(np.array([pd, pd.conjugate(), pd - 1.0, -20.0 + 0j]), zeta, sigma)
     outside = in_region(np.array([pd + 0.5, pd + 2j, 1.0 + 0j, np.inf + 0j]), zeta, sigma)
     assert inside.all() and not outside.any()
+
+
+def test_the_overshoot_is_not_a_percentage_of_the_reference_when_the_response_returns_to_zero():
+    """The thesis's design on the published robot: the plant's zero at s = 0 takes the tilt back to
+    T(0) = 0.0087, so "198 %" against the reference means nothing: the summary gives the peak, as the
+    browser explorer's status line does; a response that settles on its reference keeps its percentage."""
+    G = explorer.models()[0].tf
+    state = explorer.update(G, pd_zero=cintra.EQ74_PD_ZERO.value, pi_zero=0.1, gain=cintra.EQ82_PID_GAIN.value,
+                            overshoot_pct=10.0, settling_time=0.5, t_final=2.0)
+    assert abs(state.final_value) < explorer.FINAL_NEAR_ZERO
+    text = state.overshoot_text()
+    assert text.startswith("returns to 0: OS not defined, peak ") and "%" not in text
+    assert float(text.rsplit(" ", 1)[1]) == pytest.approx(float(np.max(np.abs(state.y))), rel=1e-3)
+    assert text in state.summary()
+    prop = explorer.update(explorer.models()[2].tf, pd_zero=11.8 / 2, pi_zero=17.0 / 11.8, gain=2.0,
+                           overshoot_pct=10.0, settling_time=4.0, t_final=6.0)
+    assert abs(prop.final_value) >= explorer.FINAL_NEAR_ZERO and math.isfinite(prop.overshoot_pct_measured)
+    assert prop.overshoot_text().startswith("OS ") and prop.overshoot_text().endswith("%")

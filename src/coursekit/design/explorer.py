@@ -133,6 +133,11 @@ def models() -> list[LinearModel]:
     return [m for p in all_plants() for m in p.explorer_models()]
 
 
+#: A final value under this share of the unit reference: the response returns to 0, and an
+#: overshoot against the reference means nothing (explorer.js's FINAL_NEAR_ZERO).
+FINAL_NEAR_ZERO = 0.05
+
+
 @dataclass(frozen=True)
 class SliderRange:
     """One slider: its limits, step, starting value and label (in the problem's words)."""
@@ -326,11 +331,23 @@ class ExplorerState:
         """``1 - T(0)``: the error the loop settles to (nan if it does not settle)."""
         return 1.0 - self.final_value
 
+    def overshoot_text(self) -> str:
+        """The overshoot in words, as the browser explorer's status line says it: measured against
+        the reference, unless the response ends near 0 (under :data:`FINAL_NEAR_ZERO` of the
+        reference, as the thesis's robot does: the plant's zero at s = 0 takes the tilt back to 0),
+        where a percentage against the reference means nothing and the peak is given instead."""
+        fv, y = self.final_value, np.asarray(self.y, dtype=float)
+        if math.isfinite(fv) and abs(fv) < FINAL_NEAR_ZERO and np.isfinite(self.overshoot_pct_measured):
+            finite = y[np.isfinite(y)]
+            peak = float(finite[np.argmax(np.abs(finite))]) if finite.size else math.nan
+            return f"returns to 0: OS not defined, peak {peak:.3g}"
+        return f"OS {format_number(self.overshoot_pct_measured, ' %')}"
+
     def summary(self) -> str:
         """One line with the numbers a slider label shows."""
         f = format_number
         status = "stable" if self.stable else ("unstable" if not self.io_stable else "hidden mode")
-        return (f"K={self.gain:.4g}: {status}; OS {f(self.overshoot_pct_measured, ' %')}, "
+        return (f"K={self.gain:.4g}: {status}; {self.overshoot_text()}, "
                 f"Ts {f(self.settling_time_measured, ' s')}, e_ss {f(self.steady_state_error)}, "
                 f"angle deficiency {f(self.angle_deficiency_deg, ' deg')}")
 
