@@ -203,7 +203,10 @@ def pytest_collection_modifyitems(session: pytest.Session, config: pytest.Config
     book_files = {name(i) for i in others if name(i) not in LEAD_FILES and _is_book_test(i)}
     book = [i for i in others if name(i) in book_files]
     rest = [i for i in others if name(i) not in LEAD_FILES and name(i) not in book_files]
-    first_book = [i for i in book if name(i) == FIRST_BOOK_FILE] or book[:1]
+    # without FIRST_BOOK_FILE in the run (one file run on its own), the first book file goes first,
+    # whole: book[:1] kept its first test and dropped the rest of the file
+    first = FIRST_BOOK_FILE if any(name(i) == FIRST_BOOK_FILE for i in book) else (name(book[0]) if book else None)
+    first_book = [i for i in book if name(i) == first]
     first_names = {name(i) for i in first_book}
     book = [i for i in book if name(i) not in first_names]
     # the longest book files first, so that the two workers end together (stable: the others keep
