@@ -18,7 +18,7 @@ JOBS   ?= auto
 export MPLBACKEND := Agg
 export PYDEVD_DISABLE_FILE_VALIDATION := 1
 
-.PHONY: book test lab serve audit execute lock clean venv
+.PHONY: book test pdf lab serve audit execute lock clean venv
 
 venv: $(STAMP)
 
@@ -55,6 +55,14 @@ book: $(STAMP) $(ASSETS)
 ## the browser checks, beside the unit tests (see conftest.py). Any failure fails it.
 test: $(STAMP) $(ASSETS)
 	$(PY) -m pytest -n $(JOBS) --dist loadfile
+
+## pdf: the whole course as one printable PDF, _build/pdf/coursekit.pdf: headless Chromium
+## prints the built book (it runs `make book` first when there is none) page by page in the
+## order of _toc.yml, behind a contents page; each explorer prints as what it draws at its
+## starting state, with its starting numbers. Needs Debian's chromium and poppler-utils.
+pdf: $(STAMP)
+	@test -f _build/html/index.html || $(MAKE) book
+	$(PY) -m coursekit.printbook --html _build/html --output _build/pdf/coursekit.pdf
 
 ## lab: JupyterLab on the notebooks, for instructors (widgets work live). It starts for any user,
 ## root included (a container, a lab's shared image: Jupyter refuses root without --allow-root),

@@ -175,7 +175,7 @@ FIRST_BOOK_FILE = "test_book_build.py"
 
 
 #: The book's long test files, longest first (about 40, 35, 28 and 10 s on a quiet machine).
-LONG_BOOK_FILES = ("test_student_install.py", "test_browser.py", "test_browser_pages.py", "test_explorer_widget.py", "test_accessibility.py")
+LONG_BOOK_FILES = ("test_student_install.py", "test_pdf.py", "test_browser.py", "test_browser_pages.py", "test_explorer_widget.py", "test_accessibility.py")
 #: Files of tests that need no book and take a few seconds each (about 30 s in all): they run
 #: while one worker builds the book (12 to 20 s), before the book's long files; the other tests
 #: that need no book, short ones, run last and even out the two workers' ends.

@@ -30,7 +30,7 @@ LAYERS = (
 )
 #: Top-level modules outside the layers: the command line, the Sphinx extension and the
 #: book build driver.
-ON_TOP = ("__main__", "sphinx_offline", "sphinx_a11y", "sphinx_layout", "booktools")
+ON_TOP = ("__main__", "sphinx_offline", "sphinx_a11y", "sphinx_layout", "booktools", "printbook")
 
 MAX_LINES = 500
 LONG_MODULE_REASON = "over 500 lines because"

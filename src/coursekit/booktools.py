@@ -143,7 +143,7 @@ def _sha256(path: Path) -> str:
 
 #: Modules of the package that no notebook runs (the build tools and the command line):
 #: editing them does not make executed copies stale.
-_TOOL_MODULES = frozenset({"booktools.py", "sphinx_offline.py", "sphinx_a11y.py", "__main__.py",
+_TOOL_MODULES = frozenset({"booktools.py", "printbook.py", "sphinx_offline.py", "sphinx_a11y.py", "__main__.py",
                            "sphinx_templates/layout.html"})
 
 
@@ -152,7 +152,7 @@ def _environment_key(package_dir: Path, lock: Path | None) -> str:
     digest = hashlib.sha256()
     for path in sorted(package_dir.rglob("*")):
         rel = path.relative_to(package_dir).as_posix()
-        if rel in _TOOL_MODULES or rel.startswith("sphinx_templates/"):
+        if rel in _TOOL_MODULES or rel.startswith(("sphinx_templates/", "print_templates/")):
             continue
         if path.is_file() and "__pycache__" not in path.parts and path.suffix != ".pyc":
             digest.update(path.relative_to(package_dir).as_posix().encode() + b"\0")
