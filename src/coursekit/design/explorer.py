@@ -34,42 +34,36 @@ shows, as an :class:`ExplorerState`:
   ``T(0)`` and the overshoot and settling time measured against that final value
   (the convention of MATLAB's ``stepinfo`` and ``rltool``).
 
-**Which plants.** The explorer works on plant objects, never on names:
-:func:`models` lists the :class:`~coursekit.plants.LinearModel` of every
-registered plant that has an explorer preset
-(:meth:`coursekit.plants.Plant.explorer_models`), and a menu shows each by its
-``label``. :func:`default_ranges` reads the model's
-:class:`~coursekit.plants.ExplorerPreset`: the starting design it gives, or the one
-cintra2021's procedure gives on the model (:func:`thesis_procedure`) when it gives
-none; :func:`state_for` is :func:`update` there. :func:`update` itself takes a
+**Which plants.** The explorer works on plant objects, never on names: :func:`models` lists the
+:class:`~coursekit.plants.LinearModel` of every registered plant that has an explorer preset
+(:meth:`coursekit.plants.Plant.explorer_models`), and a menu shows each by its ``label``.
+:func:`default_ranges` reads the model's :class:`~coursekit.plants.ExplorerPreset`: the starting
+design it gives, or the one cintra2021's procedure gives on the model (:func:`thesis_procedure`)
+when it gives none; :func:`state_for` is :func:`update` there. :func:`update` itself takes a
 :class:`~coursekit.plants.LinearModel` or any SISO python-control system.
 
-**Which sign of gain, which rules.** ``gain`` is the controller's ``K``, with its sign
-(cintra2021 uses ``K = +1.7924``). The locus drawn is the one the current gain lies
-on: ``k`` from 0 towards ``+inf`` if ``gain_sign = +1``, towards ``-inf`` if ``-1``
-(default: the sign of ``gain``, ``+1`` for ``gain = 0``). Sketching rules depend on
-the sign of ``k`` times the loop's high-frequency gain: for the robot's plant, whose
-gain is negative (``-0.8401 s/(s^2 - 91.4209)``), a positive ``K`` follows the
-*positive-feedback* rules (angle condition ``0° + k 360°``), which is why the thesis
-uses them. :attr:`ExplorerState.rules_sign` is that sign, ``-1`` for the positive-
-feedback rules, and it is what is passed to ``angle_deficiency``.
+**Which sign of gain, which rules.** ``gain`` is the controller's ``K``, with its sign (cintra2021
+uses ``K = +1.7924``). The locus drawn is the one the current gain lies on: ``k`` from 0 towards
+``+inf`` if ``gain_sign = +1``, towards ``-inf`` if ``-1`` (default: the sign of ``gain``, ``+1``
+for ``gain = 0``). Sketching rules depend on the sign of ``k`` times the loop's high-frequency
+gain: for the robot's plant, whose gain is negative (``-0.8401 s/(s^2 - 91.4209)``), a positive
+``K`` follows the *positive-feedback* rules (angle condition ``0° + k 360°``), which is why the
+thesis uses them. :attr:`ExplorerState.rules_sign` is that sign, ``-1`` for the positive-feedback
+rules, and it is what is passed to ``angle_deficiency``.
 
-**Every slider position is valid.** Zeros exactly on a plant pole or at the origin, a
-design pole on a zero, ``K = 0``, a gain at which the characteristic polynomial loses
-its leading coefficient, an unstable loop: each gives a state, with ``nan``/``inf``
-where a number does not exist and a human-readable reason in
-:attr:`ExplorerState.flags`. Only programmer errors raise :class:`ValueError` naming
-the parameter: a NaN or infinite number, a plant that is not SISO, a ``gain_sign``
-other than ``+1``/``-1``, a non-positive ``t_final`` or settling time, an overshoot
+**Every slider position is valid.** Zeros exactly on a plant pole or at the origin, a design pole
+on a zero, ``K = 0``, a gain at which the characteristic polynomial loses its leading
+coefficient, an unstable loop: each gives a state, with ``nan``/``inf`` where a number does not
+exist and a reason in :attr:`ExplorerState.flags`. Only programmer errors raise
+:class:`ValueError` naming the parameter: a NaN or infinite number, a plant that is not SISO, a
+``gain_sign`` other than ``+1``/``-1``, a non-positive ``t_final`` or settling time, an overshoot
 outside the range :func:`coursekit.design.specs.design_pole` accepts.
 
-**Hidden modes.** ``T(s)`` is computed after cancelling the roots shared by the loop's
-numerator and denominator: with cintra2021's controller the PI pole at ``s = 0``
-cancels the plant's zero at ``s = 0`` exactly, so one closed-loop pole sits at the
-origin for every gain, invisible from the reference to the tilt (the robot may roll
-at any constant wheel speed while balancing). Such poles are reported in
-:attr:`ExplorerState.hidden_poles` and count for internal stability, not for the
-step response.
+**Hidden modes.** ``T(s)`` is computed after cancelling the roots shared by the loop's numerator
+and denominator: with cintra2021's controller the PI pole at ``s = 0`` cancels the plant's zero at
+``s = 0`` exactly, so one closed-loop pole sits at the origin for every gain, invisible from the
+reference to the tilt (the robot may roll at any constant wheel speed while balancing). Such poles
+are in :attr:`ExplorerState.hidden_poles`; they count for internal stability, not for the step.
 """
 
 from __future__ import annotations
@@ -117,6 +111,8 @@ __all__ = [
 
 #: Samples of the step response.
 N_SAMPLES = 401
+#: A final value under this share of the reference: the response returns to 0 (explorer.js's too).
+FINAL_NEAR_ZERO = 0.05
 
 
 # ------------------------------------------------------------------ models and ranges
@@ -131,11 +127,6 @@ def models() -> list[LinearModel]:
     printed propeller plant, then any plant registered later.
     """
     return [m for p in all_plants() for m in p.explorer_models()]
-
-
-#: A final value under this share of the unit reference: the response returns to 0, and an
-#: overshoot against the reference means nothing (explorer.js's FINAL_NEAR_ZERO).
-FINAL_NEAR_ZERO = 0.05
 
 
 @dataclass(frozen=True)
@@ -332,15 +323,10 @@ class ExplorerState:
         return 1.0 - self.final_value
 
     def overshoot_text(self) -> str:
-        """The overshoot in words, as the browser explorer's status line says it: measured against
-        the reference, unless the response ends near 0 (under :data:`FINAL_NEAR_ZERO` of the
-        reference, as the thesis's robot does: the plant's zero at s = 0 takes the tilt back to 0),
-        where a percentage against the reference means nothing and the peak is given instead."""
-        fv, y = self.final_value, np.asarray(self.y, dtype=float)
-        if math.isfinite(fv) and abs(fv) < FINAL_NEAR_ZERO and np.isfinite(self.overshoot_pct_measured):
-            finite = y[np.isfinite(y)]
-            peak = float(finite[np.argmax(np.abs(finite))]) if finite.size else math.nan
-            return f"returns to 0: OS not defined, peak {peak:.3g}"
+        """The overshoot as the browser explorer words it (the peak, if it ends near 0: :data:`FINAL_NEAR_ZERO`)."""
+        y = np.asarray(self.y, dtype=float)[np.isfinite(self.y)]
+        if abs(self.final_value) < FINAL_NEAR_ZERO and np.isfinite(self.overshoot_pct_measured) and y.size:
+            return f"returns to 0: OS not defined, peak {float(y[np.argmax(np.abs(y))]):.3g}"
         return f"OS {format_number(self.overshoot_pct_measured, ' %')}"
 
     def summary(self) -> str:
