@@ -281,13 +281,9 @@ def test_the_nyquist_figure_titles_carry_the_count() -> None:
 
 # ----------------------------------------------------------------------------- figures on a phone (issue 22)
 def _problems(fig) -> list[str]:
-    import matplotlib.pyplot as plt
+    from coursekit.views.figure_log import problems_of
 
-    from coursekit.views.figure_log import figure_problems, measure
-
-    out = figure_problems(measure(fig))
-    plt.close(fig)
-    return out
+    return problems_of(fig)
 
 
 def test_the_redesign_figure_is_legible_and_clear() -> None:

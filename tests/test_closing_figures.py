@@ -56,14 +56,9 @@ def book_data():
 
 
 def _problems(fig):
-    import matplotlib.pyplot as plt
+    from coursekit.views.figure_log import problems_of
 
-    from coursekit.views.figure_log import figure_problems, measure
-
-    try:
-        return figure_problems(measure(fig))
-    finally:
-        plt.close(fig)
+    return problems_of(fig)
 
 
 def test_the_primer_figure_reads_on_a_phone():

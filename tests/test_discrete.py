@@ -317,18 +317,10 @@ def chapter6():
 
 
 def _problems(fig):
-    import matplotlib
+    from coursekit.views.figure_log import problems_of
 
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
-    from coursekit.views.figure_log import figure_problems, measure
-
-    try:
-        assert fig.get_size_inches()[0] <= 4.8                       # one column
-        return figure_problems(measure(fig))
-    finally:
-        plt.close(fig)
+    assert fig.get_size_inches()[0] <= 4.8                           # one column
+    return problems_of(fig)
 
 
 def test_figure_radius_reads_on_a_phone(chapter6):

@@ -266,3 +266,15 @@ def test_the_command_line_lists_the_problems(tmp_path: Path, capsys: pytest.Capt
     assert fl.main([str(path), "--log", str(tmp_path / "none")]) == 1
     assert "no record" in capsys.readouterr().out
     assert sys.modules["coursekit.views.figure_log"] is fl
+
+
+def test_problems_of_measures_and_closes_the_figure() -> None:
+    fig, ax = plt.subplots(figsize=(4, 3))
+    ax.text(0.5, 0.5, "a")
+    ax.text(0.5, 0.5, "b")
+    number = fig.number
+    assert fl.problems_of(fig) == ["collision text-text: 'a' / 'b'"]
+    assert not plt.fignum_exists(number)
+    fig, ax = plt.subplots(figsize=style.figsize())
+    number = fig.number
+    assert fl.problems_of(fig, close=False) == [] and plt.fignum_exists(number)

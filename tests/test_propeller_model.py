@@ -157,18 +157,10 @@ def test_linear_vs_nonlinear_final_angles() -> None:
 
 # -- chapters 11 and 12's figures, legible on a phone, no collisions (issue 22) -------------------
 def _problems(fig):
-    import matplotlib
+    from coursekit.views.figure_log import problems_of
 
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
-    from coursekit.views.figure_log import figure_problems, measure
-
-    try:
-        assert fig.get_size_inches()[0] <= 4.8                       # one column
-        return figure_problems(measure(fig))
-    finally:
-        plt.close(fig)
+    assert fig.get_size_inches()[0] <= 4.8                           # one column
+    return problems_of(fig)
 
 
 def _chapter12_step_calls():

@@ -33,12 +33,13 @@ from pathlib import Path
 from typing import Any
 
 from coursekit.views.figure_measure import (COLUMN_CSS_PX, MIN_ACTION_FRACTION, MIN_CSS_PX, RULES, Collision,
-                                            FigureRecord, TimeAxis, figure_problems, measure, smallest_text_css_px)
+                                            FigureRecord, TimeAxis, figure_problems, measure, problems_of,
+                                            smallest_text_css_px)
 
 __all__ = [
     "COLUMN_CSS_PX", "LOG_ENV", "MIN_ACTION_FRACTION", "MIN_CSS_PX", "RULES", "Collision", "FigureRecord", "TimeAxis",
     "figure_problems", "kernel_environment", "load_ipython_extension", "main", "measure", "notebook_figures",
-    "png_sha256", "read_record", "report", "smallest_text_css_px",
+    "png_sha256", "problems_of", "read_record", "report", "smallest_text_css_px",
 ]
 
 #: The environment variable that names the folder a kernel writes its records to.

@@ -16,7 +16,7 @@ from dataclasses import asdict, dataclass, field
 from typing import Any
 
 __all__ = ["COLUMN_CSS_PX", "MIN_ACTION_FRACTION", "MIN_CSS_PX", "RULES", "Collision", "FigureRecord", "TimeAxis",
-           "figure_problems", "measure", "smallest_text_css_px"]
+           "figure_problems", "measure", "problems_of", "smallest_text_css_px"]
 
 #: The smallest text a figure may show, in CSS pixels at the width it is displayed at.
 MIN_CSS_PX = 9.0
@@ -419,3 +419,15 @@ def figure_problems(record: FigureRecord) -> list[str]:
     its time axes that hide the response's action in a corner."""
     return (record.legibility_problems() + [f"collision {c}" for c in record.collisions]
             + record.time_axis_problems())
+
+
+def problems_of(fig: Any, *, close: bool = True) -> list[str]:
+    """:func:`figure_problems` of ``fig`` as drawn now (what a figure's test asserts is empty), and
+    the figure closed afterwards unless ``close`` is false."""
+    try:
+        return figure_problems(measure(fig))
+    finally:
+        if close:
+            import matplotlib.pyplot as plt
+
+            plt.close(fig)
