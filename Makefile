@@ -18,7 +18,7 @@ JOBS   ?= auto
 export MPLBACKEND := Agg
 export PYDEVD_DISABLE_FILE_VALIDATION := 1
 
-.PHONY: book test pdf lab serve audit execute lock clean venv
+.PHONY: book test pdf lab serve audit execute lock clean venv slides
 
 venv: $(STAMP)
 
@@ -63,6 +63,14 @@ test: $(STAMP) $(ASSETS)
 pdf: $(STAMP)
 	@test -f _build/html/index.html || $(MAKE) book
 	$(PY) -m coursekit.printbook --html _build/html --output _build/pdf/coursekit.pdf
+
+## slides: one reveal.js deck per chapter, _build/slides/NN_name.html, and index.html listing
+## them, from the executed notebooks (it runs `make book` first when one is missing). They work
+## offline from file://: reveal.js (npm, package.json) and MathJax are copied beside them. A
+## heading starts a slide; cell tags slide, subslide, fragment, notes, skip, show override.
+slides: $(STAMP) $(ASSETS)
+	@for nb in notebooks/*.ipynb; do test -f "_build/executed/$${nb%.ipynb}.ipynb" || { $(MAKE) book; break; }; done
+	$(PY) -m coursekit.slides --out _build/slides
 
 ## lab: JupyterLab on the notebooks, for instructors (widgets work live). It starts for any user,
 ## root included (a container, a lab's shared image: Jupyter refuses root without --allow-root),
