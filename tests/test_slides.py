@@ -103,6 +103,7 @@ def test_heading_default_and_tags(tmp_path: Path) -> None:
     import nbformat
 
     nb = nbformat.v4.new_notebook()
+    out = nbformat.v4.new_output("execute_result", {"text/plain": "14"}, execution_count=1)
     nb.cells = [
         nbformat.v4.new_markdown_cell("# Title\n\nIntro.\n\n## First\n\nText."),
         nbformat.v4.new_code_cell("import numpy as np"),                        # no output: left out
@@ -112,6 +113,11 @@ def test_heading_default_and_tags(tmp_path: Path) -> None:
         nbformat.v4.new_markdown_cell("Said aloud.", metadata={"tags": ["notes"]}),
         nbformat.v4.new_markdown_cell("Gone.", metadata={"tags": ["skip"]}),
         nbformat.v4.new_markdown_cell("Step.", metadata={"tags": ["fragment"]}),
+        nbformat.v4.new_code_cell("\n".join(f"x{i} = {i}" for i in range(15)) + "\nx14", outputs=[out]),
+        nbformat.v4.new_code_cell("\n".join(f"y{i} = {i}" for i in range(15)) + "\ny14", outputs=[out],
+                                  metadata={"tags": ["show"]}),
+        nbformat.v4.new_code_cell("hidden = 1\nhidden", outputs=[out], metadata={"tags": ["remove-cell"]}),
+        nbformat.v4.new_code_cell("z = 1\nz", outputs=[out], metadata={"tags": ["remove-input", "subslide"]}),
     ]
     for i, cell in enumerate(nb.cells):
         cell["id"] = f"c{i}"
@@ -123,7 +129,11 @@ def test_heading_default_and_tags(tmp_path: Path) -> None:
     kinds = [(c.cell_type, c.metadata["slideshow"]["slide_type"], c.source.splitlines()[0]) for c in deck.cells]
     assert kinds == [("markdown", "slide", "# Title"), ("markdown", "slide", "## First"),
                      ("code", "-", "1 + 1"), ("markdown", "subslide", "### Below"),
-                     ("markdown", "notes", "Said aloud."), ("markdown", "fragment", "Step.")]
+                     ("markdown", "notes", "Said aloud."), ("markdown", "fragment", "Step."),
+                     ("code", "-", "x0 = 0"), ("code", "subslide", "y0 = 0"), ("code", "subslide", "z = 1")]
+    # (the code shown whole fills a slide of its own: a sub-slide)
+    hidden = [bool(c.metadata.get("transient", {}).get("remove_source")) for c in deck.cells if c.cell_type == "code"]
+    assert hidden == [False, True, False, True]    # long code hidden unless tagged show; remove-input
     assert stale == []
 
 
