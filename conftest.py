@@ -168,14 +168,15 @@ def _expected_seconds(path: Path) -> float:
 
 #: Long test files that need no built book (the explorer's browser test builds its own page):
 #: they run right after the notebooks, while the book waits for the last notebook.
-LEAD_FILES = ("test_notebooks.py", "test_cli.py", "test_explorer_web.py", "test_firmware_pil.py")
+LEAD_FILES = ("test_notebooks.py", "test_cli.py", "test_explorer_web.py", "test_firmware_pil.py", "test_robot_host.py")
 #: The book test file that goes first: whichever worker takes it builds the book, while the other
 #: goes on with the tests that need no book.
 FIRST_BOOK_FILE = "test_book_build.py"
 
 
 #: The book's long test files, longest first (about 40, 35, 28 and 10 s on a quiet machine).
-LONG_BOOK_FILES = ("test_student_install.py", "test_pdf.py", "test_browser.py", "test_browser_pages.py", "test_explorer_widget.py", "test_accessibility.py")
+LONG_BOOK_FILES = ("test_student_install.py", "test_pdf.py", "test_browser.py", "test_browser_pages.py", "test_explorer_widget.py",
+                   "test_accessibility.py", "test_slides.py")
 #: Files of tests that need no book and take a few seconds each (about 30 s in all): they run
 #: while one worker builds the book (12 to 20 s), before the book's long files; the other tests
 #: that need no book, short ones, run last and even out the two workers' ends.

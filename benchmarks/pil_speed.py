@@ -42,7 +42,7 @@ def main() -> int:
     loop = []
     for _ in range(3):
         start = time.perf_counter()
-        r = pil.run(report.elf, Scenario(SECONDS, 5.0), hardware, exe=exe)
+        r = pil.run(report.elf, Scenario(SECONDS, 5.0), hardware, exe=exe, eeprom=pil.calibrated_eeprom(hardware))
         loop.append(time.perf_counter() - start)
         assert r.upright, r.reason
     alone = []

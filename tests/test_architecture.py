@@ -30,7 +30,10 @@ LAYERS = (
 )
 #: Top-level modules outside the layers: the command line, the Sphinx extension and the
 #: book build driver.
-ON_TOP = ("__main__", "sphinx_offline", "sphinx_a11y", "sphinx_layout", "booktools", "printbook")
+ON_TOP = ("__main__", "sphinx_offline", "sphinx_a11y", "sphinx_layout", "booktools", "printbook", "slides")
+#: Below them and above the views: the robot's host tool (the command line calls it; it uses the
+#: firmware's serial protocol and the PIL robot of coursekit.views).
+TOOLS = ("robot",)
 
 MAX_LINES = 500
 LONG_MODULE_REASON = "over 500 lines because"
@@ -78,7 +81,8 @@ def test_layers_contract_is_the_target_layout() -> None:
     assert contract.get("exhaustive") is True  # no module outside the layers
     listed = [layer.strip("()") for layer in contract["layers"]]
     assert listed[0] == " | ".join(ON_TOP)
-    assert tuple(listed[1:]) == LAYERS
+    assert tuple(listed[1:2]) == TOOLS
+    assert tuple(listed[2:]) == LAYERS
 
 
 @pytest.mark.parametrize("layer", LAYERS)

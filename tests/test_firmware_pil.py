@@ -36,6 +36,9 @@ RELEASE = Scenario(3.0, 5.0)
 SHORT = Scenario(2.0, 5.0)
 #: Held at 20 degrees, beyond the engage angle (10) and inside the stop angle (40).
 LEANING = Scenario(1.0, 20.0)
+#: A board calibrated beforehand (the twin's IMU has no bias here): the runs need not wait out the
+#: gyro's calibration at power-on, which the calibration tests below run.
+CALIBRATED = pil.calibrated_eeprom(HARDWARE)
 
 
 @pytest.fixture(scope="module")
@@ -76,7 +79,7 @@ def twin(design):
 
 @pytest.fixture(scope="module")
 def released(image: Path, exe: Path) -> pil.PilRun:
-    return pil.run(image, RELEASE, HARDWARE, exe=exe)
+    return pil.run(image, RELEASE, HARDWARE, exe=exe, eeprom=CALIBRATED)
 
 
 def test_the_image_boots_and_configures_the_sensor(released: pil.PilRun) -> None:
@@ -85,9 +88,10 @@ def test_the_image_boots_and_configures_the_sensor(released: pil.PilRun) -> None
     assert regs[0x1B] == 0x00 and regs[0x1C] == 0x00, "±250 deg/s and ±2 g, the scales control.cpp divides by"
     assert regs[0x1A] == 5, "CONFIG: DLPF_CFG 5 (10 Hz), the twin's IMU model"
     assert pil.full_scale_divisors(regs) == (1, 1)
-    # setup()'s read after the reset delay and the wait for the gyro's start-up, then one read per period
-    boot = (_MPU_RESET_MS + FAILSAFE["STARTUP_MS"]) / 1000
-    assert boot < released.setup_cycle / pil.CLOCK_HZ < boot + 0.01
+    # setup() is done after the reset delay, the wait for the gyro's start-up and the wait for the
+    # robot to be still (it is held), then one read per period
+    boot = (_MPU_RESET_MS + FAILSAFE["STARTUP_MS"] + FAILSAFE["STILL_MS"]) / 1000
+    assert boot < released.setup_cycle / pil.CLOCK_HZ < boot + 0.015
     period = np.median(released.period)
     assert period == pytest.approx(HARDWARE.loop_period * pil.CLOCK_HZ, rel=0.005)
     assert np.all(released.ignored == 0) and released.samples[-1].naks == 0
@@ -104,7 +108,7 @@ def test_the_recommended_image_balances_from_5_degrees_and_follows_the_twin(rele
 
 
 def test_the_image_does_not_engage_beyond_the_engage_angle(image: Path, exe: Path) -> None:
-    r = pil.run(image, LEANING, HARDWARE, exe=exe)
+    r = pil.run(image, LEANING, HARDWARE, exe=exe, eeprom=CALIBRATED)
     assert not r.balancing.any() and not r.enabled.any()
     assert float(np.max(np.abs(r.wheel))) == 0.0
     assert r.fell                                             # nothing holds it: it falls over
@@ -116,7 +120,7 @@ class Mutant:
     old: str
     new: str
     scenario: Scenario = SHORT
-    more: tuple[tuple[str, str], ...] = ()      # further edits of the same file
+    more: tuple[tuple[str, ...], ...] = ()      # further edits: (old, new) of the same file, or (file, old, new)
 
 
 MUTANTS = {
@@ -137,17 +141,22 @@ MUTANTS = {
     "timer 3 compare value halved": Mutant("ino", "OCR3A = ck_ocr[1];", "OCR3A = ck_ocr[1] / 2;"),
     "the law's sign": Mutant("control.cpp", "ck_control_output = ck_law_update(dt);",
                              "ck_control_output = -ck_law_update(dt);"),
-    "no engage check": Mutant("control.cpp", "fabs(ck_current_angle) < CK_ENGAGE_ANGLE && ", "", LEANING),
+    # the engage angle is checked twice: by the control routine, and by the board's arming (still
+    # near upright), which a missed check must miss too to matter
+    "no engage check": Mutant("control.cpp", "fabs(ck_current_angle) < CK_ENGAGE_ANGLE && ", "", LEANING,
+                              more=(("ino", "ck_engage_allowed = ck_still(gx, atan2((real_t)ay, (real_t)az) * RAD_TO_DEG);",
+                                     "ck_engage_allowed = true;"),)),
 }
 
 
 def _mutate(files: dict[str, str], sketch: str, m: Mutant) -> dict[str, str]:
-    name = f"{sketch}.ino" if m.file == "ino" else m.file
-    text = files[name]
-    for old, new in ((m.old, m.new), *m.more):
-        assert text.count(old) == 1, f"the mutant's text is not (once) in {name}: {old!r}"
-        text = text.replace(old, new)
-    return {**files, name: text}
+    files = dict(files)
+    for edit in ((m.file, m.old, m.new), *((m.file, *e) if len(e) == 2 else e for e in m.more)):
+        file, old, new = edit
+        name = f"{sketch}.ino" if file == "ino" else file
+        assert files[name].count(old) == 1, f"the mutant's text is not (once) in {name}: {old!r}"
+        files[name] = files[name].replace(old, new)
+    return files
 
 
 def _judge(r: pil.PilRun, twin_of_scenario, scenario: Scenario) -> tuple[str, ...]:
@@ -170,7 +179,7 @@ def test_a_board_code_mutant_fails_the_pil_check(name: str, design, work: Path, 
     files = _mutate(dict(source.files), source.sketch, m)
     report = fb.build_for_board(files, work / "mutants" / name.replace(" ", "_"), cache_dir=work / "objects")
     assert report.ok and report.fits, report.log             # it builds and fits: only the PIL can tell
-    r = pil.run(report.elf, m.scenario, HARDWARE, exe=exe)
+    r = pil.run(report.elf, m.scenario, HARDWARE, exe=exe, eeprom=CALIBRATED)
     problems = _judge(r, twin_run(m.scenario, HARDWARE, options, law=fresh_law()), m.scenario)
     print(f"\n{name}: {problems[:2]}")
     assert problems, f"the mutant '{name}' passed the PIL check"
@@ -180,7 +189,7 @@ def test_the_unmutated_image_passes_the_mutants_checks(design, image: Path, exe:
     """The check of the mutants, on the real image, from both scenarios: it passes."""
     _, options, _ = design
     for scenario in (SHORT, LEANING):
-        r = pil.run(image, scenario, HARDWARE, exe=exe)
+        r = pil.run(image, scenario, HARDWARE, exe=exe, eeprom=CALIBRATED)
         assert _judge(r, twin_run(scenario, HARDWARE, options, law=fresh_law()), scenario) == ()
 
 
@@ -203,7 +212,7 @@ def test_the_driver_refuses_bad_input(image: Path, exe: Path, tmp_path: Path) ->
     with pytest.raises(ValueError, match="scenario"):
         pil.run(image, "5 degrees", HARDWARE, exe=exe)
     with pytest.raises(ValueError, match="tolerance_deg"):
-        pil.compare(pil.run(image, Scenario(0.05, 1.0), HARDWARE, exe=exe), None, tolerance_deg=0)
+        pil.compare(pil.run(image, Scenario(0.05, 1.0), HARDWARE, exe=exe, eeprom=CALIBRATED), None, tolerance_deg=0)
 
 
 def test_a_sample_counts_only_the_pulses_of_an_enabled_driver() -> None:
@@ -261,6 +270,9 @@ UPRIGHT = Scenario(3.0, 3.0)
 LYING = Scenario(1.5, 79.0)
 #: The MPU-6050's gyro start-up, typical (datasheet): the sensor registers read 0 until then.
 STARTUP_CYCLES = int(0.030 * pil.CLOCK_HZ)
+#: A slow chip's (150 ms): longer than the firmware's wait for a still robot after its start-up wait,
+#: which would otherwise hide a firmware that does not wait (a chip still starting reads 0: "still").
+SLOW_STARTUP_CYCLES = int(0.150 * pil.CLOCK_HZ)
 
 
 def _blinks(r: pil.PilRun) -> int:
@@ -269,7 +281,7 @@ def _blinks(r: pil.PilRun) -> int:
 
 
 def _fault_run(elf: Path, exe: Path, scenario: Scenario, **kw) -> pil.PilRun:
-    return pil.run(elf, scenario, HARDWARE, exe=exe, keep_going=True, boot_timeout_s=0.5, **kw)
+    return pil.run(elf, scenario, HARDWARE, exe=exe, keep_going=True, eeprom=kw.pop('eeprom', CALIBRATED), **kw)
 
 
 @pytest.mark.parametrize("fault", ["absent", "not an MPU-6050"])
@@ -283,10 +295,11 @@ def test_without_its_sensor_the_image_keeps_the_drivers_off_and_blinks(fault: st
     assert (last.naks > 0) if fault == "absent" else (last.whoami_reads > 1)   # and it keeps trying
 
 
-def test_the_image_waits_out_the_sensors_start_up(image: Path, exe: Path) -> None:
+@pytest.mark.parametrize("startup", [STARTUP_CYCLES, SLOW_STARTUP_CYCLES], ids=["typical", "slow"])
+def test_the_image_waits_out_the_sensors_start_up(startup: int, image: Path, exe: Path) -> None:
     """A chip still starting reads 0: an angle of 0, which would engage balancing on a robot lying
     at 79 degrees. The image waits, then for a plausible reading, and does not engage."""
-    r = _fault_run(image, exe, LYING, startup_cycles=STARTUP_CYCLES)
+    r = _fault_run(image, exe, LYING, startup_cycles=startup)
     assert not r.enabled.any() and not r.balancing.any()
     assert r.raw[0][1] != 0 or r.raw[0][2] != 0
 
@@ -309,7 +322,7 @@ FAILSAFE_MUTANTS = {
     "no start-up wait": (Mutant("ino", "if (ck_mpu_read(ay, az, gx) && ck_plausible(*ay, *az)) return true;",
                                 "if (ck_mpu_read(ay, az, gx)) return true;",
                                 more=(("delay(CK_FS_STARTUP_MS);", ";"),)), "startup"),
-    "a lost sensor ignored": (Mutant("ino", "if (!ck_mpu_read(&ay, &az, &gx)) {", "if (!ck_mpu_read(&ay, &az, &gx) && false) {"),
+    "a lost sensor ignored": (Mutant("ino", "if (!ck_read(&ay, &az, &gx)) {", "if (!ck_read(&ay, &az, &gx) && false) {"),
                               "lost"),
     "no WHO_AM_I check": (Mutant("ino", "return ck_mpu_read_bytes(CK_MPU_WHO_AM_I, &id, 1) && id == CK_FS_WHO_AM_I_VALUE;",
                                  "ck_mpu_read_bytes(CK_MPU_WHO_AM_I, &id, 1);\n    return true;"), "whoami"),
@@ -324,7 +337,7 @@ def test_a_fail_safe_mutant_fails_its_fault_scenario(name: str, design, work: Pa
                                 cache_dir=work / "objects")
     assert report.ok, report.log
     if scenario == "startup":
-        r = _fault_run(report.elf, exe, LYING, startup_cycles=STARTUP_CYCLES)
+        r = _fault_run(report.elf, exe, LYING, startup_cycles=SLOW_STARTUP_CYCLES)
         assert r.enabled.any(), "the start-up scenario did not catch the mutant: it did not engage lying at 79 degrees"
     elif scenario == "lost":
         r = _fault_run(report.elf, exe, Scenario(2.5, 3.0), fault=pil.Fault(vanish_s=1.5))
@@ -363,7 +376,7 @@ def test_the_image_streams_telemetry_at_50_hz_that_agrees_with_the_run(released:
 
 def test_a_stop_command_lets_go_at_once_and_go_restarts_through_the_engage_check(image: Path, exe: Path) -> None:
     stop, go = 1.0, 2.0
-    r = pil.run(image, Scenario(3.0, 3.0), HARDWARE, exe=exe, keep_going=True,
+    r = pil.run(image, Scenario(3.0, 3.0), HARDWARE, exe=exe, keep_going=True, eeprom=CALIBRATED,
                 commands=((stop, tm.STOP), (go, tm.GO)))
     frames, _ = tm.frames(r.serial)
     assert r.balancing[r.t < stop].any() and r.enabled[(r.t > 0.5) & (r.t < stop)].any()
@@ -385,3 +398,160 @@ def test_the_protocol_parses_what_it_encodes_and_skips_noise() -> None:
     assert len(tm.encode(f)) == tm.FRAME_BYTES == 24
     with pytest.raises(ValueError, match="data"):
         tm.frames("a5 5a")
+
+
+def test_packets_read_and_write_the_parameters_and_bad_ones_go_unanswered(design, image: Path, exe: Path) -> None:
+    law = fresh_law()
+    kp = float(np.float32(law.inner.kp))
+    bad = bytearray(tm.packet("read", 1))
+    bad[-1] ^= 0x01                                                       # a wrong checksum
+    commands = ((0.3, tm.packet("read", 0)), (0.4, tm.packet("write", 1, 1.5 * kp)), (0.5, bytes(bad)),
+                (0.6, tm.packet("read", 2)[:5]),                          # cut short: dropped after 50 ms
+                (0.8, tm.packet("read", 1)), (0.9, tm.packet("write", 0, 25.0)),   # a trim beyond 10 degrees
+                (1.0, tm.packet("read", 40)), (1.1, tm.packet("write", 0, 0.25)))
+    r = pil.run(image, Scenario(1.5, 3.0), HARDWARE, exe=exe, eeprom=CALIBRATED, commands=commands)
+    replies = [m for m in tm.parse(r.serial)[0] if isinstance(m, tm.Param)]
+    names = ("trim", "kp", "ki", "kd", "tau", "outer_kp", "outer_ki")
+    assert [(p.index, p.written, p.refused) for p in replies] == [
+        (0, False, False), (1, True, False), (1, False, False), (0, False, True), (40, False, True), (0, True, False)]
+    assert all(p.count == len(names) for p in replies)
+    assert replies[0].name == "trim" and replies[0].value == 0.0
+    assert replies[1].name == "kp" and replies[1].value == pytest.approx(1.5 * kp, rel=1e-6)
+    assert replies[2].value == replies[1].value                          # read back as written
+    assert replies[-1].value == 0.25 and r.upright                       # a small trim: it still balances
+
+
+# ------------------------------------------------------------------------------ engage only when still
+#: A student's hand after a fall (times since power-up): it holds the robot lying at 60 degrees,
+#: swings it through upright to -30 and back (tens of degrees per second), holds it still at
+#: 2 degrees for a little longer than the firmware's STILL_MS, and lets go.
+SWING = ((0.0, 60.0), (1.5, 60.0), (2.5, -30.0), (3.0, 2.0))
+HOLD_UNTIL = 3.0 + FAILSAFE["STILL_MS"] / 1000 + 0.1
+#: How long after the hand stops the image may engage beyond STILL_MS: the gyro's 10 Hz filter takes
+#: about 40 ms to fall under 5 deg/s from the swing's 64, and the arming is one period before the engage.
+SETTLE_S = 0.06
+
+
+def _hand(t: float) -> tuple[float, float] | None:
+    if t >= HOLD_UNTIL:
+        return None
+    if t >= SWING[-1][0]:
+        return SWING[-1][1], 0.0
+    for (t0, a0), (t1, a1) in zip(SWING, SWING[1:]):
+        if t0 <= t < t1:
+            rate = (a1 - a0) / (t1 - t0)
+            return a0 + rate * (t - t0), rate
+    return SWING[0][1], 0.0
+
+
+def _engage_problems(r: pil.PilRun) -> list[str]:
+    t = r.t + r.setup_cycle / pil.CLOCK_HZ                                # since power-up
+    problems = []
+    if r.balancing[t < SWING[-1][0]].any() or r.enabled[t < SWING[-1][0]].any():
+        first = float(t[r.balancing | r.enabled.any(axis=1)][0])
+        problems.append(f"engaged at {first:.2f} s, while the hand swung it through upright")
+    engaged = r.balancing & (t >= SWING[-1][0])
+    if not engaged.any():
+        problems.append("never engaged when held still near upright")
+    elif float(t[engaged][0]) > HOLD_UNTIL:
+        problems.append(f"engaged only at {float(t[engaged][0]):.2f} s, after the hand let go")
+    if not r.upright:
+        problems.append(f"did not balance after the hand let go ({r.reason})")
+    return problems
+
+
+def test_the_image_engages_only_when_held_still_near_upright(image: Path, exe: Path) -> None:
+    r = pil.run(image, Scenario(4.5, SWING[0][1]), HARDWARE, exe=exe, eeprom=CALIBRATED, hand=_hand,
+                keep_going=True)
+    assert _engage_problems(r) == []
+    t = r.t + r.setup_cycle / pil.CLOCK_HZ
+    first = float(t[r.balancing][0])
+    still = FAILSAFE["STILL_MS"] / 1000
+    assert SWING[-1][0] + still <= first <= SWING[-1][0] + still + SETTLE_S
+    frames = tm.frames(r.serial)[0]
+    assert not any(f.armed for f in frames if f.t_ms / 1000 < SWING[-1][0])
+
+
+def test_a_firmware_without_the_still_check_engages_while_swung(design, work: Path, exe: Path) -> None:
+    _, _, source = design
+    m = Mutant("ino", "if (ck_still_reads >= CK_FS_STILL_READS) ck_engage_allowed = true;", "ck_engage_allowed = true;")
+    report = fb.build_for_board(_mutate(dict(source.files), source.sketch, m), work / "failsafe" / "no_still_check",
+                                cache_dir=work / "objects")
+    assert report.ok, report.log
+    r = pil.run(report.elf, Scenario(4.5, SWING[0][1]), HARDWARE, exe=exe, eeprom=CALIBRATED, hand=_hand,
+                keep_going=True)
+    problems = _engage_problems(r)
+    print(f"\nno still check: {problems}")
+    assert any("swung" in p for p in problems)
+
+
+# ------------------------------------------------------------------------------ the gyro's calibration
+#: A student's chip: its x gyro reads 3 deg/s at rest (the datasheet allows up to 20).
+CHIP_OFFSET = round(3.0 * 131)
+NOISY = Hardware(microstep=bl.RECOMMENDED[1], noise=True, seed=4)
+HELD = Scenario(0.6, 20.0)
+
+
+def _held(t: float) -> tuple[float, float]:
+    return 20.0, 0.0
+
+
+def _boot_s(r: pil.PilRun) -> float:
+    return r.setup_cycle / pil.CLOCK_HZ
+
+
+def test_a_new_board_calibrates_its_gyro_keeps_the_record_and_measures_again_if_damaged(image: Path, exe: Path) -> None:
+    cal_s = FAILSAFE["CAL_SAMPLES"] * HARDWARE.loop_period
+    fresh = pil.run(image, HELD, NOISY, exe=exe, hand=_held, keep_going=True, gyro_offset=CHIP_OFFSET)
+    record = tm.read_calibration(fresh.eeprom)
+    assert record is not None and record.samples == FAILSAFE["CAL_SAMPLES"]
+    assert abs(record.gyro[0] - CHIP_OFFSET) <= 2                # the mean of 200 noisy readings
+    assert _boot_s(fresh) > cal_s
+    # the telemetry's rate is the reading less the offset: about 0 for a robot held still
+    frames = tm.frames(fresh.serial)[0]
+    assert frames and all(f.calibrated for f in frames)
+    assert abs(float(np.mean([f.gx for f in frames]))) < 10
+    assert abs(frames[-1].tilt_deg - 20.0) < 0.5
+    # the next power-on reads the record and does not calibrate again
+    again = pil.run(image, HELD, NOISY, exe=exe, hand=_held, keep_going=True, gyro_offset=CHIP_OFFSET,
+                    eeprom=fresh.eeprom)
+    assert again.eeprom == fresh.eeprom and _boot_s(again) < _boot_s(fresh) - 0.9 * cal_s
+    # a damaged record (one bit of its offset flipped) is measured again
+    damaged = bytearray(fresh.eeprom)
+    damaged[3] ^= 0x10
+    redo = pil.run(image, HELD, NOISY, exe=exe, hand=_held, keep_going=True, gyro_offset=CHIP_OFFSET,
+                   eeprom=bytes(damaged))
+    assert tm.read_calibration(bytes(damaged)) is None
+    assert _boot_s(redo) > cal_s and abs(tm.read_calibration(redo.eeprom).gyro[0] - CHIP_OFFSET) <= 2
+
+
+def test_a_robot_moved_during_its_calibration_is_measured_again(image: Path, exe: Path) -> None:
+    """Rocked by 3 degrees at 1 Hz for the first 0.9 s: the readings stray, the firmware blinks and
+    measures again once it is still; the offset is the chip's, not the rocking's."""
+    def rocking(t: float) -> tuple[float, float]:
+        if t < 0.9:
+            return 20.0 + 3.0 * np.sin(2 * np.pi * t), 3.0 * 2 * np.pi * np.cos(2 * np.pi * t)
+        return 20.0, 0.0
+    r = pil.run(image, HELD, NOISY, exe=exe, hand=rocking, keep_going=True, gyro_offset=CHIP_OFFSET,
+                boot_timeout_s=6.0)
+    record = tm.read_calibration(r.eeprom)
+    assert record is not None and abs(record.gyro[0] - CHIP_OFFSET) <= 2
+    # it tried, gave up at the first stray reading, blinked its code and measured again once still: a
+    # boot longer than a still robot's by the blinks
+    still_boot = (_MPU_RESET_MS + FAILSAFE["STARTUP_MS"] + FAILSAFE["STILL_MS"]) / 1000 \
+        + FAILSAFE["CAL_SAMPLES"] * HARDWARE.loop_period
+    blinks = FAILSAFE["BLINK_CALIBRATE"] * FAILSAFE["BLINK_STEP_MS"] / 1000
+    assert still_boot + blinks < _boot_s(r) < still_boot + blinks + 0.2
+
+
+def test_a_firmware_that_ignores_its_calibration_reads_the_chips_offset_as_motion(design, work: Path, exe: Path) -> None:
+    _, _, source = design
+    m = Mutant("ino", "const long g = (long)*gx - ck_cal.gyro[0];", "const long g = (long)*gx;")
+    report = fb.build_for_board(_mutate(dict(source.files), source.sketch, m), work / "failsafe" / "no_offset",
+                                cache_dir=work / "objects")
+    assert report.ok, report.log
+    r = pil.run(report.elf, HELD, NOISY, exe=exe, hand=_held, keep_going=True, gyro_offset=CHIP_OFFSET,
+                eeprom=pil.calibrated_eeprom(NOISY, CHIP_OFFSET))
+    frames = tm.frames(r.serial)[0]
+    assert abs(float(np.mean([f.gx for f in frames])) - CHIP_OFFSET) < 10     # the offset as a rate
+    assert abs(frames[-1].tilt_deg - 20.0) > 1.0                               # and the tilt drifts off

@@ -1,6 +1,7 @@
-"""Command line: ``python -m coursekit audit [--json] [--source KEY] [--prefix ID]``.
+"""Command line: ``python -m coursekit audit [--json] [--source KEY] [--prefix ID]``, and
+``python -m coursekit robot PORT ...`` (the robot's host tool, :mod:`coursekit.robot`).
 
-Exit status: 0 when every computed verdict is the one the book asserts,
+Exit status of ``audit``: 0 when every computed verdict is the one the book asserts,
 1 when any differs (the disagreements are listed on stderr), 2 for bad usage.
 """
 
@@ -12,6 +13,7 @@ import sys
 from collections.abc import Sequence
 
 from coursekit import __version__
+from coursekit import robot as robot_tool
 from coursekit.claims import SOURCES
 from coursekit.claimsets.registry import default_registry
 from coursekit.views.audit import audit_table
@@ -25,10 +27,16 @@ def _parser() -> argparse.ArgumentParser:
     audit.add_argument("--json", action="store_true", help="print a JSON list with the contract's fields")
     audit.add_argument("--source", choices=SOURCES, help="only claims from this source")
     audit.add_argument("--prefix", help="only claims whose id starts with this dotted prefix")
+    robot = sub.add_parser("robot", help="talk to the robot's serial link (python -m coursekit robot --help)",
+                           add_help=False)
+    robot.add_argument("rest", nargs=argparse.REMAINDER)
     return parser
 
 
 def main(argv: Sequence[str] | None = None) -> int:
+    argv = list(sys.argv[1:] if argv is None else argv)
+    if argv[:1] == ["robot"]:
+        return robot_tool.main(argv[1:])
     args = _parser().parse_args(argv)
     if args.command == "audit":
         return _audit(args)

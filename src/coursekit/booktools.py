@@ -152,7 +152,7 @@ def _environment_key(package_dir: Path, lock: Path | None) -> str:
     digest = hashlib.sha256()
     for path in sorted(package_dir.rglob("*")):
         rel = path.relative_to(package_dir).as_posix()
-        if rel in _TOOL_MODULES or rel.startswith(("sphinx_templates/", "print_templates/")):
+        if rel in _TOOL_MODULES or rel.startswith(("sphinx_templates/", "print_templates/", "slides/", "assignments/")):
             continue
         if path.is_file() and "__pycache__" not in path.parts and path.suffix != ".pyc":
             digest.update(path.relative_to(package_dir).as_posix().encode() + b"\0")

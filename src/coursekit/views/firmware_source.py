@@ -69,13 +69,28 @@ _MPU_RESET_MS = 100
 #: the first failed read disables them), how often a lost sensor is tried again, and the blink codes
 #: of the LED (blinks per 2 s: 2 for no sensor, 3 for a lost one).
 #: The telemetry and command link on Serial1, the USART the thesis's Bluetooth module sits on
-#: (protocol version 1, documented in coursekit.views.firmware_pil.telemetry): a frame of
+#: (protocol version 2, documented in coursekit.views.firmware_pil.telemetry): a frame of
 #: FRAME_BYTES every EVERY loop periods (50 Hz at 5 ms), the tilt in hundredths of a degree.
-TELEMETRY = {"BAUD": 115200, "SYNC1": 0xA5, "SYNC2": 0x5A, "VERSION": 1, "FRAME_BYTES": 24, "EVERY": 4,
-             "ANGLE_SCALE": 100, "CMD_STOP": ord("S"), "CMD_GO": ord("G")}
+#: Version 2 adds the packets of CMD_BYTES (sync CMD_SYNC, version, command, index, a float32, a
+#: checksum) that write and read the parameters, start a calibration or hold, each answered by a
+#: parameter frame of PARAM_BYTES; a written trim is limited to TRIM_LIMIT degrees, a gain to
+#: PARAM_LIMIT; a packet not complete within CMD_TIMEOUT_MS is dropped.
+TELEMETRY = {"BAUD": 115200, "SYNC1": 0xA5, "SYNC2": 0x5A, "VERSION": 2, "FRAME_BYTES": 24, "EVERY": 4,
+             "ANGLE_SCALE": 100, "CMD_STOP": ord("S"), "CMD_GO": ord("G"), "CMD_SYNC": 0xA5, "CMD_BYTES": 9,
+             "CMD_WRITE": ord("W"), "CMD_READ": ord("R"), "CMD_CALIBRATE": ord("C"), "CMD_HOLD": ord("H"),
+             "CMD_TIMEOUT_MS": 50, "PARAM_BYTES": 20, "NAME_BYTES": 8, "TRIM_LIMIT": 10.0, "PARAM_LIMIT": 1.0e6,
+             "CAL_INDEX": 255, "HOLD_INDEX": 254}
+#: Still: the gyro under STILL_RATE_DPS for STILL_MS in a row (a hand holding the robot shakes it by
+#: a degree or two per second; swinging it through upright is tens); the calibration: CAL_SAMPLES
+#: readings, one per period, none further than CAL_SPREAD_DPS from the first, kept in EEPROM at
+#: CAL_ADDRESS as a record of CAL_BYTES, version CAL_VERSION; the LED blinks BLINK_CALIBRATE times
+#: between tries while the robot is moved during its calibration.
 FAILSAFE = {"WHO_AM_I_VALUE": 0x68, "STARTUP_MS": 90, "GRAVITY_MIN_PERCENT": 50, "GRAVITY_MAX_PERCENT": 150,
             "STARTUP_TRIES": 50, "I2C_TIMEOUT_US": 5000, "RETRY_MS": 200, "BLINK_ABSENT": 2, "BLINK_LOST": 3,
-            "BLINK_PERIOD_MS": 2000, "BLINK_ON_MS": 150, "BLINK_STEP_MS": 400}
+            "BLINK_PERIOD_MS": 2000, "BLINK_ON_MS": 150, "BLINK_STEP_MS": 400, "BLINK_CALIBRATE": 4,
+            "STILL_RATE_DPS": 5, "STILL_MS": 100, "CAL_SAMPLES": 200, "CAL_SPREAD_DPS": 2, "CAL_ADDRESS": 0,
+            "CAL_VERSION": 1, "CAL_BYTES": 13}
+_IN_DPS = ("STILL_RATE_DPS", "CAL_SPREAD_DPS", "STILL_MS")
 #: The 16-bit timers' clock-select bits by prescaler (ATmega32U4 datasheet, TCCRnB).
 _CLOCK_SELECT = {1: ("0",), 8: ("1",), 64: ("1", "0"), 256: ("2",), 1024: ("2", "0")}
 _PIN_NAMES = ("DIR1", "STEP1", "ENABLE1", "DIR2", "STEP2", "ENABLE2", "LED")
@@ -246,7 +261,7 @@ def _control(law: object, options: FirmwareOptions) -> tuple[str, _Constants]:
     return template("law_state_feedback.cpp"), c
 
 
-def _board_constants(imu_offsets: bool) -> str:
+def _board_constants(imu_offsets: bool, engage_angle: float) -> str:
     lines = []
     pins = src.APPENDIX_XI_PINOUT.value
     for name, pin in zip(_PIN_NAMES, pins):
@@ -259,8 +274,17 @@ def _board_constants(imu_offsets: bool) -> str:
                 "CLOCK_PLL_X", "WHO_AM_I"):
         lines.append(f"#define CK_MPU_{key} 0x{reg[key]:02X}")
     lines.append("// the fail-safe board file's choices (coursekit.views.firmware_source.FAILSAFE)")
-    lines += [f"#define CK_FS_{k} {v}" for k, v in FAILSAFE.items() if not k.startswith("GRAVITY")]
+    lines += [f"#define CK_FS_{k} {v}" for k, v in FAILSAFE.items() if not k.startswith("GRAVITY") and k not in _IN_DPS]
     lines += [f"#define CK_TM_{k} {v}" for k, v in TELEMETRY.items()]
+    gyro_lsb = src.APPENDIX_XI_GYRO_SCALE.value                 # LSB per deg/s
+    period_ms = src.APPENDIX_XI_SAMPLE_TIME.value / 1000
+    lines += [f"#define CK_FS_STILL_LSB {round(FAILSAFE['STILL_RATE_DPS'] * gyro_lsb)}L"
+              f"  // {FAILSAFE['STILL_RATE_DPS']} deg/s at {gyro_lsb:g} LSB per deg/s",
+              f"#define CK_FS_CAL_SPREAD_LSB {round(FAILSAFE['CAL_SPREAD_DPS'] * gyro_lsb)}L"
+              f"  // {FAILSAFE['CAL_SPREAD_DPS']} deg/s",
+              f"#define CK_FS_STILL_READS {math.ceil(FAILSAFE['STILL_MS'] / period_ms)}"
+              f"  // {FAILSAFE['STILL_MS']} ms of {period_ms:g} ms periods",
+              f"#define CK_FS_ARM_ANGLE {_real(engage_angle)}  // deg: FirmwareOptions.engage_angle"]
     lsb = int(src.APPENDIX_XV_IMU_CONFIG.value[2])            # the accelerometer's LSB per g
     for bound in ("MIN", "MAX"):
         lines.append(f"#define CK_FS_GRAVITY_{bound}_LSB {lsb * FAILSAFE[f'GRAVITY_{bound}_PERCENT'] // 100}L"
@@ -313,7 +337,7 @@ def render_firmware(law: object = None, options: FirmwareOptions | None = None, 
         UNITS_CODE="" if law is None else template("units.cpp"))     # the listing needs no plant units
     files = {
         f"{sketch}.ino": Template(template("board.ino")).substitute(
-            SKETCH=sketch, LAW_NAME=name, BOARD_CONSTANTS=_board_constants(imu_offsets)),
+            SKETCH=sketch, LAW_NAME=name, BOARD_CONSTANTS=_board_constants(imu_offsets, options.engage_angle)),
         "control.h": Template(template("control.h")).substitute(LAW_NAME=name),
         "control.cpp": control,
     }

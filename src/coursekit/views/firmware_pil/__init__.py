@@ -41,19 +41,22 @@ import numpy as np
 
 from coursekit import validators
 from coursekit.sim.body import Body, body_for
-from coursekit.sim.imu import ImuModel, specific_force
+from coursekit.sim.imu import ImuModel
 from coursekit.sim.twin import FALLEN, Hardware, Scenario, corrected_params
-from coursekit.sources import cintra2021 as src
 from coursekit.views.firmware_pil.harness import (CLOCK_HZ, FORWARD_DIR_LEVEL, HARNESS_SOURCE, TWBR, TWSR, Fault,
-                                                  Harness, Profile, Sample, build_harness, simavr_missing,
-                                                  symbol_range)
+                                                  Harness, Profile, Sample, build_harness, data_symbol,
+                                                  simavr_missing, symbol_range)
+from coursekit.views.firmware_pil.loop import TRACK, Hand, PilLoop, full_scale_divisors
+from coursekit.views.firmware_pil.telemetry import Calibration, calibration_record
+from coursekit.views.firmware_source import FAILSAFE
 
-__all__ = ["CLOCK_HZ", "FORWARD_DIR_LEVEL", "HARNESS_SOURCE", "Comparison", "Fault", "Harness", "PilRun", "Profile", "Sample",
-           "build_harness", "compare", "full_scale_divisors", "run", "simavr_missing", "symbol_range"]
+#: The bytes of the firmware's calibration record in EEPROM (board.ino's ck_calibration).
+EEPROM_RECORD = FAILSAFE["CAL_BYTES"]
 
-#: The distance between the two wheels' contact points, m: the chassis's width (Table 3's L); the
-#: thesis gives no track, and the heading is only read for its sign and size.
-TRACK = src.TABLE3_CHASSIS_WIDTH.value
+__all__ = ["CLOCK_HZ", "EEPROM_RECORD", "FORWARD_DIR_LEVEL", "HARNESS_SOURCE", "TRACK", "Comparison", "Fault", "Hand",
+           "Harness", "PilLoop", "PilRun", "Profile", "Sample", "build_harness", "calibrated_eeprom", "compare", "data_symbol",
+           "full_scale_divisors", "run", "simavr_missing", "symbol_range"]
+
 
 
 @dataclass
@@ -84,6 +87,7 @@ class PilRun:
     profile: Profile | None = None
     twi: tuple[int, int] = (0, 0)        # TWBR and TWSR as the firmware left them
     serial: bytes = b""                  # what the firmware sent on Serial1
+    eeprom: bytes = b""                  # the EEPROM's calibration record at the end
 
     @property
     def upright(self) -> bool:
@@ -91,88 +95,67 @@ class PilRun:
         return (not self.fell) and len(self.tilt) > 0 and abs(float(self.tilt[-1])) < 5.0
 
 
-def _clip16(x: float) -> int:
-    return int(max(-32768, min(32767, round(x))))
-
-
-def full_scale_divisors(registers: bytes) -> tuple[int, int]:
-    """How many times coarser than the firmware's constants the chip reports, from the full-scale
-    fields the firmware wrote: ACCEL_CONFIG's AFS_SEL (±2 g: 1, ±4 g: 2, ...) and GYRO_CONFIG's
-    FS_SEL (±250 deg/s: 1, ±500: 2, ...). The twin's IMU model reads in ±2 g and ±250 deg/s."""
-    if len(registers) < 0x1D:
-        raise ValueError(f"registers must hold the MPU-6050's register file, got {len(registers)} bytes")
-    return 1 << ((registers[0x1C] >> 3) & 3), 1 << ((registers[0x1B] >> 3) & 3)
-
-
-def _words(imu: ImuModel, heading_rate: float, divisors: tuple[int, int]) -> tuple[int, int, int, int, int, int, int]:
-    """The seven sensor words (ax ay az temp gx gy gz) the chip would send: the model's pitch-plane
-    reading, no sideways acceleration, the heading rate on the gyro's z axis, the temperature
-    word 0 (36.5 °C), each scaled to the full scale the firmware configured."""
-    r = imu.read()
-    acc, gyro = divisors
-    return (0, _clip16(r.ay / acc), _clip16(r.az / acc), 0, _clip16(r.gx / gyro), 0,
-            _clip16(heading_rate * imu.gyro_lsb / gyro))
+def calibrated_eeprom(hardware: Hardware = Hardware(), gyro_offset: int = 0) -> bytes:
+    """The EEPROM of a board calibrated beforehand on the twin's IMU model of ``hardware`` and a chip
+    whose x gyro reads ``gyro_offset`` LSB at rest: the record the firmware stores at its first
+    power-on, held still (the model's bias, 0 without ``hardware.bias``, plus the chip's offset,
+    rounded), so that a run need not wait out the calibration."""
+    if not isinstance(hardware, Hardware):
+        raise ValueError(f"hardware must be a Hardware, got {type(hardware).__name__}")
+    g = body_for(corrected_params()).params.g          # the bias does not depend on it; the twin's
+    imu = ImuModel(1.0, hardware.loop_period, g, hardware.noise, hardware.bias, hardware.seed)
+    return calibration_record(Calibration((round(imu.bias_lsb[2] + gyro_offset), 0, 0), FAILSAFE["CAL_SAMPLES"]))
 
 
 def run(elf: str | Path, scenario: Scenario, hardware: Hardware = Hardware(), *, exe: str | Path,
         body: Body | None = None, startup_cycles: int = 0, absent: bool = False,
         boot_timeout_s: float = 2.0, profile: bool = False, fault: Fault | None = None,
-        keep_going: bool = False, commands: tuple[tuple[float, bytes], ...] = ()) -> PilRun:
+        keep_going: bool = False, commands: tuple[tuple[float, bytes], ...] = (),
+        eeprom: bytes | None = None, hand: Hand | None = None, gyro_offset: int = 0) -> PilRun:
     """Run the firmware image ``elf`` on the twin's body for ``scenario`` (see the module docstring).
 
-    The robot is held still at ``scenario.initial_tilt`` while the firmware boots, and let go at
-    ``setup()``'s sensor read; the run ends after ``scenario.duration`` s, when the chassis lies on
-    the floor, or when the firmware reads no sensor for three loop periods (a stuck loop). With
-    ``keep_going`` (the fault scenarios: ``absent``, ``fault``, a start-up the firmware must wait
-    out), it goes on to the end of the scenario whatever happens: a robot on the floor stays there,
-    and a period with no sensor read is a row too (the robot is let go at ``boot_timeout_s`` if
-    the firmware never reads the sensor). With ``profile``, the run also counts where the cycles
-    went after setup() (:class:`Profile`). ``commands``: ``(t, bytes)`` pairs sent on Serial1 at the
-    first sample at or after ``t`` s from the release (:mod:`~coursekit.views.firmware_pil.telemetry`);
-    what the firmware sends there is in :attr:`PilRun.serial`."""
+    The robot is held still at ``scenario.initial_tilt`` while the firmware boots, and let go when
+    ``setup()`` is done (:class:`~coursekit.views.firmware_pil.loop.PilLoop`); the run ends after
+    ``scenario.duration`` s, when the chassis lies on the floor, or when the firmware reads no
+    sensor for three loop periods (a stuck loop). With ``keep_going`` (the fault scenarios:
+    ``absent``, ``fault``, a start-up the firmware must wait out), it goes on to the end of the
+    scenario whatever happens: a robot on the floor stays there (unless ``hand`` picks it up), and
+    a period with no sensor read is a row too. With ``profile``, the run also counts where the
+    cycles went after setup() (:class:`Profile`). ``commands``: ``(t, bytes)`` pairs sent on
+    Serial1 at the first sample at or after ``t`` s from the release
+    (:mod:`~coursekit.views.firmware_pil.telemetry`); what the firmware sends there is in
+    :attr:`PilRun.serial`. ``eeprom``: the EEPROM at power-up (``None``: erased, as on a new
+    board: the firmware then calibrates its gyro first). ``hand``: see :data:`~.loop.Hand`;
+    ``gyro_offset``: the chip's own, see :class:`~.loop.PilLoop`."""
     if not isinstance(scenario, Scenario):
         raise ValueError(f"scenario must be a Scenario, got {type(scenario).__name__}")
-    if not isinstance(hardware, Hardware):
-        raise ValueError(f"hardware must be a Hardware, got {type(hardware).__name__}")
     validators.positive("boot_timeout_s", boot_timeout_s)
     if scenario.push is not None or scenario.commands or scenario.angle_ramp is not None:
         raise ValueError("scenario: the PIL run takes an initial tilt and rate only (no push, commands or ramp yet)")
-    body = body or body_for(corrected_params())
-    p = body.params
-    T = hardware.loop_period
-    imu = ImuModel(p.l if hardware.imu_height is None else hardware.imu_height, T, p.g,
-                   hardware.noise, hardware.bias, hardware.seed)
-    theta, omega = math.radians(scenario.initial_tilt), math.radians(scenario.initial_rate)
-    fy, fz = specific_force(theta, 0.0, 0.0, 0.0, imu.height, p.g)
-    imu.reset(fy, fz, 0.0)
-    rpp = hardware.rad_per_pulse * hardware.wiring_sign
-    deg = 180.0 / math.pi
+    T = getattr(hardware, "loop_period", None)
     rec: dict[str, list[Any]] = {k: [] for k in ("t", "tilt", "rate", "heading", "x", "wheel", "en", "led",
                                                   "ign", "period", "raw")}
-    samples: list[Sample] = []
-    wait_pc = symbol_range(elf, "micros") if profile else None
-    fell, reason = False, "duration"
+    reason = "duration"
     pending = sorted(commands, key=lambda c: c[0])
     serial = bytearray()
-    with Harness(elf, exe, startup_cycles=startup_cycles, absent=absent, wait_pc=wait_pc, fault=fault) as h:
-        first = h.tick(int(boot_timeout_s * CLOCK_HZ))           # setup()'s read: the robot is let go
-        samples.append(first)
+    with PilLoop(elf, scenario.initial_tilt, scenario.initial_rate, hardware, exe=exe, body=body,
+                 startup_cycles=startup_cycles, absent=absent, fault=fault, eeprom=eeprom, hand=hand,
+                 profile=profile, gyro_offset=gyro_offset) as loop:
+        h = loop.harness
+        booted = loop.boot(boot_timeout_s)
+        samples: list[Sample] = list(loop.boot_samples)
         if profile:
             h.profile()                                           # count from here on
-        if first.reason != "sample" and not keep_going:
-            return PilRun(*(np.zeros(0) for _ in range(11)), fell=False, setup_cycle=first.cycle,
-                          reason=f"no sensor read during boot ({first.reason})", registers=h.registers(),
-                          samples=samples)
-        divisors = full_scale_divisors(h.registers())          # the configuration setup() wrote
-        words = _words(imu, 0.0, divisors)
-        h.set_imu(words)
-        last_cycle, setup_cycle = first.cycle, first.cycle
-        wheel = np.zeros(2)
-        rates = np.zeros(2)
-        heading, phi = 0.0, 0.0
+        if not booted and not keep_going:
+            return PilRun(*(np.zeros(0) for _ in range(11)), fell=False, setup_cycle=loop.release_cycle or 0,
+                          reason=f"setup() did not finish within {boot_timeout_s:g} s "
+                                 f"({samples[-1].reason if samples else 'no tick'})",
+                          registers=h.registers(), samples=samples, eeprom=h.eeprom(EEPROM_RECORD))
+        assert T is not None
         wait = int((1.5 if keep_going else 3.0) * T * CLOCK_HZ)
         while True:
-            s = h.tick(wait)
+            row = loop.step(wait)
+            s = row.sample
             samples.append(s)
             if s.reason != "sample" and not keep_going:
                 reason = f"the firmware read no sensor for {wait / CLOCK_HZ * 1e3:.1f} ms ({s.reason})"
@@ -180,57 +163,37 @@ def run(elf: str | Path, scenario: Scenario, hardware: Hardware = Hardware(), *,
             if s.reason in ("crashed", "done"):
                 reason = f"the core stopped ({s.reason})"
                 break
-            dt = (s.cycle - last_cycle) / CLOCK_HZ
-            last_cycle = s.cycle
-            new = np.array([s.wheel_pulses(0), s.wheel_pulses(1)], dtype=float) * rpp / dt
-            pitch_rate_old, pitch_rate_new = rates.mean(), new.mean()
-            u = (pitch_rate_new - pitch_rate_old) / dt
-            if fell:                                              # on the floor: it stays there
-                thpp = 0.0
-            else:
-                theta, omega, thpp = body.step(theta, omega, u, 0.0, dt)
-            wheel += 0.5 * (rates + new) * dt
-            phi += 0.5 * (pitch_rate_old + pitch_rate_new) * dt
-            heading_rate = p.R * (new[1] - new[0]) / TRACK
-            heading += 0.5 * p.R * ((rates[1] - rates[0]) + (new[1] - new[0])) / TRACK * dt
-            rates = new
-            x_pp = p.R * (u + thpp)
-            fy, fz = specific_force(theta, omega, thpp, x_pp, imu.height, p.g)
-            imu.advance(fy, fz, omega)
-            if abs(theta) * deg > FALLEN or not math.isfinite(theta):
-                fell = True
-                theta, omega = math.copysign(math.radians(FALLEN), theta), 0.0
-            words = _words(imu, heading_rate, divisors)
-            h.set_imu(words)
-            t = (s.cycle - setup_cycle) / CLOCK_HZ
-            while pending and pending[0][0] <= t:
-                h.uart_send(pending.pop(0)[1])
-            rec["t"].append(t)
-            rec["tilt"].append(theta * deg)
-            rec["rate"].append(omega * deg)
-            rec["heading"].append(heading * deg)
-            rec["x"].append(p.R * (phi + theta))
-            rec["wheel"].append(wheel.copy())
+            while pending and pending[0][0] <= row.t:
+                loop.send(pending.pop(0)[1])
+            rec["t"].append(row.t)
+            rec["tilt"].append(row.tilt)
+            rec["rate"].append(row.rate)
+            rec["heading"].append(row.heading)
+            rec["x"].append(row.x)
+            rec["wheel"].append(row.wheel)
             rec["en"].append((s.enable_level[0] == 0, s.enable_level[1] == 0))
             rec["led"].append(bool(s.led))
             rec["ign"].append((s.ignored_pulses(0), s.ignored_pulses(1)))
-            rec["period"].append(dt * CLOCK_HZ)
-            rec["raw"].append((words[1], words[2], words[4]))
-            if fell and not keep_going:
+            rec["period"].append(row.period)
+            rec["raw"].append((row.words[1], row.words[2], row.words[4]))
+            if loop.fell and not keep_going:
                 reason = "fell"
                 break
-            if t >= scenario.duration - 0.5 * T:
-                reason = "fell" if fell else "duration"
+            if row.t >= scenario.duration - 0.5 * T:
+                reason = "fell" if loop.fell else "duration"
                 break
         registers = h.registers()
-        serial += h.uart_read()
+        serial += loop.received()
         counted = h.profile() if profile else None
         twi = (h.data(TWBR), h.data(TWSR))
+        stored = h.eeprom(EEPROM_RECORD)
+        fell = loop.fell or any(abs(v) >= FALLEN for v in rec["tilt"])
+        setup_cycle = loop.release_cycle or 0
     a = {k: np.asarray(v) for k, v in rec.items()}
     return PilRun(a["t"], a["tilt"], a["rate"], a["heading"], a["x"], a["wheel"].reshape(-1, 2),
                   a["en"].reshape(-1, 2).astype(bool), a["led"].astype(bool), a["ign"].reshape(-1, 2),
                   a["period"], a["raw"].reshape(-1, 3), fell, setup_cycle, reason, registers, samples,
-                  counted, twi, bytes(serial))
+                  counted, twi, bytes(serial), stored)
 
 
 #: How closely the image must follow the Python twin, degrees of tilt, tick by tick: the worst

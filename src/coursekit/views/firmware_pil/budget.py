@@ -27,7 +27,7 @@ from pathlib import Path
 from coursekit.sim.firmware import step_rate, timer_period
 from coursekit.sim.twin import Hardware, Scenario
 from coursekit.sources import cintra2021 as src
-from coursekit.views.firmware_pil import CLOCK_HZ, PilRun, run
+from coursekit.views.firmware_pil import CLOCK_HZ, PilRun, calibrated_eeprom, run
 
 __all__ = ["READ_BITS", "Budget", "budget", "bus_hz", "max_step_rate"]
 
@@ -99,4 +99,4 @@ def from_run(r: PilRun, hardware: Hardware = Hardware()) -> Budget:
 
 def budget(elf: str | Path, exe: str | Path, hardware: Hardware = Hardware(), scenario: Scenario = SCENARIO) -> Budget:
     """Run ``elf`` in PIL, profiled, and return its budget."""
-    return from_run(run(elf, scenario, hardware, exe=exe, profile=True), hardware)
+    return from_run(run(elf, scenario, hardware, exe=exe, profile=True, eeprom=calibrated_eeprom(hardware)), hardware)

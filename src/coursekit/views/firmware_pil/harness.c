@@ -19,6 +19,7 @@
  *                starts a new count.
  *   uart         prints the bytes the firmware sent on USART1 (Serial1) since the last uart, in hex.
  *   send HEX     puts bytes into USART1's receiver, as a host on the serial line would.
+ *   eeprom N     prints the first N bytes of the EEPROM, in hex.
  *   quit
  * Options: harness ELF [--startup-cycles N] [--absent] [--mcu NAME] [--frequency HZ]
  *          [--whoami V] (the chip's WHO_AM_I answer: 0x68 for an MPU-6050)
@@ -26,6 +27,9 @@
  *          cycle N, a loose wire, and answers again from cycle M)
  *          [--wait-pc LO:HI] (byte addresses of micros(), where loop() waits for its period)
  *          [--step-vectors A,B] (the step timers' compare vectors: 17 and 32 on the 32U4)
+ *          [--eeprom FILE] (the EEPROM's first bytes at power-up; the rest reads 0xFF, erased)
+ *          [--release-addr HEX] (a data-space byte the firmware sets when its setup() is done: a
+ *          tick also stops, reason "release", the first time it reads non-zero)
  *
  * The profile. Each instruction's cycles go to the interrupt running (simavr's stack of running
  * vectors), else to the phase of loop(): from the STOP of a sensor burst read to the first entry
@@ -37,6 +41,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include <simavr/avr_eeprom.h>
 #include <simavr/avr_ioport.h>
 #include <simavr/avr_twi.h>
 #include <simavr/avr_uart.h>
@@ -85,6 +90,8 @@ static uint64_t read_start = 0, read_max = 0, read_sum = 0, read_count = 0;
 static uint64_t step_isr_cycles = 0, other_isr_cycles = 0, profile_start = 0, step_isr_max = 0, step_isr_this = 0;
 static long step_isr_entries = 0;
 static uint64_t transaction_start = 0;
+static uint32_t release_addr = 0;
+static int released = 0;
 
 static void reset_registers(void) {
     memset(regs, 0, sizeof regs);
@@ -248,6 +255,7 @@ static int run_one(void) {
 
 int main(int argc, char **argv) {
     const char *mcu = "atmega32u4";
+    const char *eeprom_file = NULL;
     uint32_t frequency = 16000000;
     if (argc < 2) { fprintf(stderr, "usage: harness FIRMWARE.elf [options]\n"); return 2; }
     for (int i = 2; i < argc; i++) {
@@ -268,6 +276,8 @@ int main(int argc, char **argv) {
                 fprintf(stderr, "harness: --step-vectors takes A,B\n"); return 2;
             }
         }
+        else if (!strcmp(argv[i], "--eeprom") && i + 1 < argc) eeprom_file = argv[++i];
+        else if (!strcmp(argv[i], "--release-addr") && i + 1 < argc) release_addr = (uint32_t)strtoul(argv[++i], NULL, 16);
         else { fprintf(stderr, "harness: unknown option %s\n", argv[i]); return 2; }
     }
     elf_firmware_t firmware;
@@ -298,6 +308,17 @@ int main(int argc, char **argv) {
     flags &= ~(AVR_UART_FLAG_STDIO | AVR_UART_FLAG_POLL_SLEEP);
     avr_ioctl(avr, AVR_IOCTL_UART_SET_FLAGS('1'), &flags);
     avr_irq_register_notify(avr_io_getirq(avr, AVR_IOCTL_UART_GETIRQ('1'), UART_IRQ_OUTPUT), uart_hook, NULL);
+    if (release_addr > avr->ramend) { fprintf(stderr, "harness: --release-addr beyond the data space\n"); return 2; }
+    if (eeprom_file) {
+        uint8_t image[1024];
+        FILE *f = fopen(eeprom_file, "rb");
+        if (!f) { fprintf(stderr, "harness: cannot read %s\n", eeprom_file); return 2; }
+        const size_t n = fread(image, 1, sizeof image, f);
+        fclose(f);
+        /* simavr's EEPROM ioctls answer -1 when done (the value that lets other modules try), -2 when refused */
+        avr_eeprom_desc_t d = {image, 0, (uint32_t)n};
+        if (n && avr_ioctl(avr, AVR_IOCTL_EEPROM_SET, &d) == -2) { fprintf(stderr, "harness: EEPROM too small\n"); return 2; }
+    }
     reset_registers();
     printf("ready %s %u\n", mcu, frequency);
     fflush(stdout);
@@ -308,9 +329,13 @@ int main(int argc, char **argv) {
         if (!strncmp(line, "tick", 4)) {
             const uint64_t limit = avr->cycle + strtoull(line + 4, NULL, 10);
             sample_started = 0;
-            while (!sample_started && avr->cycle < limit && state != cpu_Done && state != cpu_Crashed)
+            int release = 0;
+            while (!sample_started && !release && avr->cycle < limit && state != cpu_Done && state != cpu_Crashed) {
                 state = run_one();
-            report(sample_started ? "sample" : state == cpu_Crashed ? "crashed" : state == cpu_Done ? "done" : "timeout");
+                if (release_addr && !released && avr->data[release_addr]) released = release = 1;
+            }
+            report(sample_started ? "sample" : release ? "release" : state == cpu_Crashed ? "crashed"
+                   : state == cpu_Done ? "done" : "timeout");
         } else if (!strncmp(line, "imu", 3)) {
             int v[7];
             if (sscanf(line + 3, "%d %d %d %d %d %d %d", &v[0], &v[1], &v[2], &v[3], &v[4], &v[5], &v[6]) != 7) {
@@ -342,6 +367,16 @@ int main(int argc, char **argv) {
             unsigned int byte;
             while (sscanf(hex, "%2x", &byte) == 1) { avr_raise_irq(in, byte); hex += 2; n++; }
             printf("sent %d\n", n); fflush(stdout);
+        } else if (!strncmp(line, "eeprom", 6)) {
+            uint8_t image[1024];
+            const unsigned long n = strtoul(line + 6, NULL, 10);
+            avr_eeprom_desc_t d = {image, 0, (uint32_t)n};
+            if (n == 0 || n > sizeof image || avr_ioctl(avr, AVR_IOCTL_EEPROM_GET, &d) == -2) {
+                printf("error eeprom size\n"); fflush(stdout); continue;
+            }
+            printf("eeprom ");
+            for (unsigned long i = 0; i < n; i++) printf("%02x", image[i]);
+            printf("\n"); fflush(stdout);
         } else if (!strncmp(line, "profile", 7)) {
             print_profile();
         } else if (!strncmp(line, "quit", 4)) {

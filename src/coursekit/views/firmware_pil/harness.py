@@ -9,14 +9,15 @@ from __future__ import annotations
 import hashlib
 import shutil
 import subprocess
+import tempfile
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
 from coursekit import validators
 
-__all__ = ["CLOCK_HZ", "FORWARD_DIR_LEVEL", "HARNESS_SOURCE", "TWBR", "TWSR", "Fault", "Harness", "Profile", "Sample",
-           "build_harness", "simavr_missing", "symbol_range"]
+__all__ = ["CLOCK_HZ", "EEPROM_BYTES", "FORWARD_DIR_LEVEL", "HARNESS_SOURCE", "TWBR", "TWSR", "Fault", "Harness",
+           "Profile", "Sample", "build_harness", "data_symbol", "simavr_missing", "symbol_range"]
 
 HARNESS_SOURCE = Path(__file__).with_name("harness.c")
 #: The board's clock (the thesis's Table 5: 16 MHz).
@@ -27,6 +28,10 @@ FORWARD_DIR_LEVEL = (0, 1)
 _SIMAVR_HEADER = Path("/usr/include/simavr/sim_avr.h")
 #: The ATmega32U4's TWI bit rate and status registers (data-space addresses).
 TWBR, TWSR = 0xB8, 0xB9
+#: The ATmega32U4's EEPROM, bytes (its datasheet, section 5.3).
+EEPROM_BYTES = 1024
+#: Where avr-gcc's ELF puts the data space (SRAM address 0 is this virtual address).
+_DATA_OFFSET = 0x800000
 
 
 def simavr_missing() -> str | None:
@@ -112,6 +117,19 @@ def symbol_range(elf: str | Path, name: str) -> tuple[int, int]:
     raise ValueError(f"name: no function {name!r} in {elf}")
 
 
+def data_symbol(elf: str | Path, name: str) -> int:
+    """The data-space address of variable ``name`` in ``elf`` (avr-nm's symbol table)."""
+    nm = shutil.which("avr-nm")
+    if nm is None:
+        raise RuntimeError("avr-nm not found (Debian: binutils-avr, with gcc-avr)")
+    out = subprocess.run([nm, str(elf)], capture_output=True, text=True, check=True).stdout
+    for line in out.splitlines():
+        parts = line.split()
+        if len(parts) == 3 and parts[2] == name and parts[1] in ("B", "b", "D", "d"):
+            return int(parts[0], 16) - _DATA_OFFSET
+    raise ValueError(f"name: no variable {name!r} in {elf}")
+
+
 @dataclass(frozen=True)
 class Profile:
     """Where the cycles went between two ``profile`` commands (harness.c says how they are counted):
@@ -171,7 +189,8 @@ class Harness:
     """The harness as a subprocess: ``with Harness(elf, exe) as h: h.tick(...)``."""
 
     def __init__(self, elf: str | Path, exe: str | Path, *, startup_cycles: int = 0, absent: bool = False,
-                 wait_pc: tuple[int, int] | None = None, fault: Fault | None = None) -> None:
+                 wait_pc: tuple[int, int] | None = None, fault: Fault | None = None, eeprom: bytes | None = None,
+                 release_addr: int | None = None, work_dir: str | Path | None = None) -> None:
         elf = Path(elf)
         if not elf.is_file():
             raise ValueError(f"elf must be a firmware image file, got {str(elf)!r}")
@@ -184,6 +203,17 @@ class Harness:
             if not 0 <= lo < hi:
                 raise ValueError(f"wait_pc must be (start, end) byte addresses, got {wait_pc!r}")
             args += ["--wait-pc", f"{lo:x}:{hi:x}"]
+        if release_addr is not None:
+            args += ["--release-addr", f"{validators.integer('release_addr', release_addr, 1):x}"]
+        self._eeprom_file = None
+        if eeprom is not None:
+            if not isinstance(eeprom, (bytes, bytearray)) or not 0 < len(eeprom) <= EEPROM_BYTES:
+                raise ValueError(f"eeprom must be 1 to {EEPROM_BYTES} bytes, got {eeprom!r:.80}")
+            f = tempfile.NamedTemporaryFile(prefix="pil-eeprom-", suffix=".bin", dir=work_dir, delete=False)
+            f.write(bytes(eeprom))
+            f.close()
+            self._eeprom_file = Path(f.name)
+            args += ["--eeprom", f.name]
         self._proc = subprocess.Popen(args, stdin=subprocess.PIPE, stdout=subprocess.PIPE, stderr=subprocess.PIPE,
                                       text=True, bufsize=1)
         while True:                                 # simavr's loader prints its own lines first
@@ -244,12 +274,24 @@ class Harness:
         if answer != f"sent {len(data)}":
             raise RuntimeError(f"the PIL harness answered {answer!r}")
 
+    def eeprom(self, n: int = EEPROM_BYTES) -> bytes:
+        """The EEPROM's first ``n`` bytes now."""
+        if validators.integer("n", n, 1) > EEPROM_BYTES:
+            raise ValueError(f"n must be at most {EEPROM_BYTES}, got {n}")
+        parts = self._ask(f"eeprom {n}").split()
+        if parts[0] != "eeprom":
+            raise RuntimeError(f"the PIL harness answered {' '.join(parts)!r}")
+        return bytes.fromhex(parts[1])
+
     def registers(self) -> bytes:
         """The MPU-6050's register file as the firmware left it (128 bytes)."""
         parts = self._ask("regs").split()
         return bytes(int(p, 16) for p in parts[1:])
 
     def close(self) -> None:
+        if self._eeprom_file is not None:
+            self._eeprom_file.unlink(missing_ok=True)
+            self._eeprom_file = None
         if self._proc.poll() is None:
             try:
                 self._ask("quit")

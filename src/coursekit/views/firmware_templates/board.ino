@@ -5,7 +5,7 @@
 // thesis's Mpu6050::init does (Apendice XV), a fixed-period loop timed with micros(),
 // and two 16-bit timers in CTC mode whose compare interrupts emit the STEP pulses of
 // the two A4988 drivers, on the listing's pins. The control routine is control.cpp.
-// No serial port, no Bluetooth commands, no EEPROM: the gains are compiled in.
+// The gains are compiled in; a host may change them over the serial link (they are not stored).
 //
 // Fail-safe, unlike the listing (each behaviour is a processor-in-the-loop test,
 // tests/test_firmware_pil.py):
@@ -19,15 +19,30 @@
 // - a failed read while running disables both drivers at once (ENABLE high: the
 //   wheels are let go), blinks CK_FS_BLINK_LOST times, and tries the sensor again; when
 //   it answers, the control routine starts afresh (ck_setup), so balancing engages
-//   only through the usual check.
+//   only through the usual check;
+// - balancing engages only once the robot has been still (the gyro under CK_FS_STILL_LSB) and
+//   within CK_FS_ARM_ANGLE of upright for CK_FS_STILL_READS periods in a row: at power-on,
+//   setup() waits for that before it lets loop() start; after a fall, a stop or a lost sensor,
+//   a robot carried or swinging through upright does not engage;
+// - the gyro's offsets are the student's chip's, not the thesis's: measured at the first
+//   power-on (the mean of CK_FS_CAL_SAMPLES still readings; a robot moved meanwhile is measured
+//   again) and kept in EEPROM with a version and a CRC, measured again when the record is
+//   missing or damaged, or on the command CK_TM_CMD_CALIBRATE.
 //
 // Telemetry and commands on Serial1 (protocol version CK_TM_VERSION, documented in
 // coursekit.views.firmware_pil.telemetry): a frame every CK_TM_EVERY periods with the
 // time, the estimated tilt, the gyro reading, the command, both step counts and the
-// status; the command CK_TM_CMD_STOP lets go of the wheels and keeps them off,
-// CK_TM_CMD_GO starts the control routine afresh (balancing engages as usual).
+// status; the byte CK_TM_CMD_STOP lets go of the wheels and keeps them off, CK_TM_CMD_GO
+// starts the control routine afresh (balancing engages as usual); packets of
+// CK_TM_CMD_BYTES read and write the parameters (the trim and the law's gains), start a
+// calibration, or hold (stopped, the drivers enabled without steps: the wheels locked to the
+// chassis, for the fall test), each answered by a parameter frame.
 #include <Arduino.h>
+#include <EEPROM.h>
 #include <Wire.h>
+#include <math.h>
+#include <string.h>
+#include <util/crc16.h>
 #include <util/delay.h>
 
 #include "control.h"
@@ -45,6 +60,8 @@ static bool ck_stopped = false;              // stopped by a command
 static uint8_t ck_tm_count = 0;
 static unsigned long ck_fault_since = 0;
 static unsigned long ck_last_retry = 0;
+static uint8_t ck_still_reads = 0;            // periods in a row still and near upright
+volatile uint8_t ck_running = 0;              // setup() is done (the PIL harness lets go of the robot then)
 
 // ---------------------------------------------------------------- MPU-6050 (Apendice XV)
 // Each transaction reports whether it went through: acknowledged, and no Wire timeout.
@@ -131,6 +148,79 @@ static bool ck_mpu_init(int16_t *ay, int16_t *az, int16_t *gx) {
     return false;
 }
 
+// ---------------------------------------------------------------- the gyro's calibration (EEPROM)
+struct __attribute__((packed)) ck_calibration {
+    uint8_t magic[2];             // 'C', 'K'
+    uint8_t version;              // CK_FS_CAL_VERSION
+    int16_t gyro[3];              // the gyro's offsets (x, y, z), raw LSB, subtracted from its readings
+    uint16_t samples;             // how many still readings they are the mean of
+    uint16_t crc;                 // CRC-16/XMODEM of the bytes before it
+};
+static_assert(sizeof(ck_calibration) == CK_FS_CAL_BYTES, "the calibration record's size");
+static ck_calibration ck_cal;
+static bool ck_cal_valid = false;
+
+static uint16_t ck_crc(const uint8_t *b, uint8_t n) {
+    uint16_t crc = 0;
+    for (uint8_t i = 0; i < n; i++) crc = _crc_xmodem_update(crc, b[i]);
+    return crc;
+}
+
+// The record in EEPROM, if it is one of this version with a good CRC.
+static bool ck_cal_load() {
+    EEPROM.get(CK_FS_CAL_ADDRESS, ck_cal);
+    ck_cal_valid = ck_cal.magic[0] == 'C' && ck_cal.magic[1] == 'K' && ck_cal.version == CK_FS_CAL_VERSION &&
+                   ck_cal.crc == ck_crc((const uint8_t *)&ck_cal, sizeof ck_cal - 2);
+    if (!ck_cal_valid) memset(&ck_cal, 0, sizeof ck_cal);
+    return ck_cal_valid;
+}
+
+// The mean of CK_FS_CAL_SAMPLES gyro readings, one per period, stored in EEPROM. False (and
+// nothing stored) if a read fails or a reading strays more than CK_FS_CAL_SPREAD_LSB from the
+// first: the robot was moved.
+static bool ck_calibrate() {
+    int32_t sum[3] = {0, 0, 0};
+    int16_t first[3] = {0, 0, 0};
+    for (uint16_t n = 0; n < CK_FS_CAL_SAMPLES; n++) {
+        uint8_t b[14];
+        if (!ck_mpu_read_bytes(CK_MPU_ACCEL_XOUT_H, b, 14)) return false;
+        for (uint8_t k = 0; k < 3; k++) {
+            const int16_t g = (int16_t)((b[8 + 2 * k] << 8) | b[9 + 2 * k]);
+            if (n == 0) first[k] = g;
+            if (labs((long)g - first[k]) > CK_FS_CAL_SPREAD_LSB) return false;
+            sum[k] += g;
+        }
+        delayMicroseconds(CK_SAMPLE_TIME_US);
+    }
+    ck_cal.magic[0] = 'C';
+    ck_cal.magic[1] = 'K';
+    ck_cal.version = CK_FS_CAL_VERSION;
+    for (uint8_t k = 0; k < 3; k++) ck_cal.gyro[k] = (int16_t)lround((double)sum[k] / CK_FS_CAL_SAMPLES);
+    ck_cal.samples = CK_FS_CAL_SAMPLES;
+    ck_cal.crc = ck_crc((const uint8_t *)&ck_cal, sizeof ck_cal - 2);
+    EEPROM.put(CK_FS_CAL_ADDRESS, ck_cal);
+    ck_cal_valid = true;
+    return true;
+}
+
+// A reading with the calibration's gyro offset taken off.
+static bool ck_read(int16_t *ay, int16_t *az, int16_t *gx) {
+    if (!ck_mpu_read(ay, az, gx)) return false;
+    const long g = (long)*gx - ck_cal.gyro[0];
+    *gx = (int16_t)(g > INT16_MAX ? INT16_MAX : (g < INT16_MIN ? INT16_MIN : g));
+    return true;
+}
+
+static bool ck_still(int16_t gx, real_t angle) {
+    return labs((long)gx) <= CK_FS_STILL_LSB && fabs(angle) < CK_FS_ARM_ANGLE;
+}
+
+// No engage until the robot has been still near upright again (after a fall, a stop, a fault).
+static void ck_disarm() {
+    ck_engage_allowed = false;
+    ck_still_reads = 0;
+}
+
 // ---------------------------------------------------------------- the drivers' pins and timers
 void ck_motor_changed(uint8_t motor) {
     const int8_t dir = ck_dir[motor];
@@ -158,6 +248,7 @@ void ck_motor_changed(uint8_t motor) {
 }
 
 void ck_balancing_changed(bool balancing) {
+    if (!balancing) ck_disarm();
     if (ck_fault) return;                                        // the LED shows the fault's code
     if (balancing) CK_HIGH(CK_LED_PORT, CK_LED_BIT);
     else CK_LOW(CK_LED_PORT, CK_LED_BIT);
@@ -173,6 +264,7 @@ static void ck_motors_off() {
 
 static void ck_enter_fault(uint8_t code) {
     ck_motors_off();
+    ck_disarm();
     if (!ck_fault) ck_fault_since = millis();
     ck_fault = code;
 }
@@ -214,7 +306,8 @@ struct __attribute__((packed)) ck_frame {
     int16_t gx;                   // the gyro's raw pitch-rate reading
     int16_t command;              // control_output, speed units
     int32_t steps[2];             // steps1, steps2 as the interrupts counted them
-    uint8_t status;               // bit 0 balancing, bit 1 stopped, bits 4-7 the fault's blink code
+    uint8_t status;               // bit 0 balancing, bit 1 stopped, bit 2 engage allowed, bit 3 calibrated,
+                                  // bits 4-7 the fault's blink code
     uint8_t checksum;
 };
 static_assert(sizeof(ck_frame) == CK_TM_FRAME_BYTES, "the telemetry frame's size");
@@ -233,7 +326,8 @@ static void ck_telemetry(int16_t gx) {
     f.tilt = (int16_t)(ck_current_angle * CK_TM_ANGLE_SCALE);
     f.gx = gx;
     f.command = (int16_t)ck_control_output;
-    f.status = (ck_balancing ? 1 : 0) | (ck_stopped ? 2 : 0) | (uint8_t)(ck_fault << 4);
+    f.status = (ck_balancing ? 1 : 0) | (ck_stopped ? 2 : 0) | (ck_engage_allowed ? 4 : 0) | (ck_cal_valid ? 8 : 0) |
+               (uint8_t)(ck_fault << 4);
     const uint8_t *bytes = (const uint8_t *)&f;
     uint8_t sum = 0;
     for (uint8_t i = 2; i + 1 < sizeof f; i++) sum += bytes[i];
@@ -241,16 +335,107 @@ static void ck_telemetry(int16_t gx) {
     if (Serial1.availableForWrite() >= (int)sizeof f) Serial1.write(bytes, sizeof f);   // never wait
 }
 
+// A parameter frame: the answer to a packet (index CK_TM_CAL_INDEX: the calibration's gyro-x offset).
+struct __attribute__((packed)) ck_param_frame {
+    uint8_t sync1, sync2, version, length;
+    uint8_t index, count;         // the parameter, and how many there are
+    uint8_t flags;                // bit 0 written, bit 1 refused
+    float value;
+    char name[CK_TM_NAME_BYTES];  // NUL-padded
+    uint8_t checksum;
+};
+static_assert(sizeof(ck_param_frame) == CK_TM_PARAM_BYTES, "the parameter frame's size");
+
+static void ck_send_param(uint8_t index, uint8_t flags) {
+    ck_param_frame f;
+    memset(&f, 0, sizeof f);
+    f.sync1 = CK_TM_SYNC1;
+    f.sync2 = CK_TM_SYNC2;
+    f.version = CK_TM_VERSION;
+    f.length = CK_TM_PARAM_BYTES;
+    f.index = index;
+    f.count = ck_param_count;
+    f.flags = flags;
+    if (index < ck_param_count) {
+        f.value = *ck_params[index].value;
+        strncpy(f.name, ck_params[index].name, sizeof f.name);
+    } else if (index == CK_TM_CAL_INDEX) {
+        f.value = ck_cal.gyro[0];
+        strncpy(f.name, "gyro_x", sizeof f.name);
+    } else if (index == CK_TM_HOLD_INDEX) {
+        f.value = 1;
+        strncpy(f.name, "hold", sizeof f.name);
+    }
+    const uint8_t *bytes = (const uint8_t *)&f;
+    uint8_t sum = 0;
+    for (uint8_t i = 2; i + 1 < sizeof f; i++) sum += bytes[i];
+    f.checksum = sum;
+    if (Serial1.availableForWrite() >= (int)sizeof f) Serial1.write(bytes, sizeof f);   // never wait
+}
+
+static void ck_stop() {
+    ck_stopped = true;
+    ck_motors_off();
+    ck_balancing = false;                                        // the control routine stops with them
+    ck_balancing_changed(false);
+}
+
+// One packet, its version and checksum checked: write or read a parameter, or calibrate.
+static void ck_packet(const uint8_t *p) {
+    const uint8_t command = p[2], index = p[3];
+    float value;
+    memcpy(&value, p + 4, sizeof value);
+    if (command == CK_TM_CMD_WRITE) {
+        const float limit = index == 0 ? CK_TM_TRIM_LIMIT : CK_TM_PARAM_LIMIT;
+        const bool ok = index < ck_param_count && isfinite(value) && fabs(value) <= limit;
+        if (ok) {
+            *ck_params[index].value = value;
+            ck_params_changed();
+        }
+        ck_send_param(index, ok ? 1 : 2);
+    } else if (command == CK_TM_CMD_READ) {
+        ck_send_param(index, index < ck_param_count ? 0 : 2);
+    } else if (command == CK_TM_CMD_HOLD) {                     // the fall test: wheels locked, no steps
+        ck_stop();
+        CK_LOW(CK_ENABLE1_PORT, CK_ENABLE1_BIT);                 // enabled: the motors hold their rotors
+        CK_LOW(CK_ENABLE2_PORT, CK_ENABLE2_BIT);
+        ck_send_param(CK_TM_HOLD_INDEX, 1);
+    } else if (command == CK_TM_CMD_CALIBRATE) {
+        if (!ck_stopped) ck_stop();                              // never while the wheels may turn
+        ck_send_param(CK_TM_CAL_INDEX, ck_calibrate() ? 1 : 2);
+    } else {
+        ck_send_param(index, 2);
+    }
+}
+
+static uint8_t ck_cmd[CK_TM_CMD_BYTES];
+static uint8_t ck_cmd_len = 0;
+static unsigned long ck_cmd_since = 0;
+
 static void ck_commands(int16_t ay, int16_t az) {
     while (Serial1.available() > 0) {
-        const int c = Serial1.read();
-        if (c == CK_TM_CMD_STOP) {
-            ck_stopped = true;
-            ck_motors_off();
-            ck_balancing_changed(false);
-        } else if (c == CK_TM_CMD_GO && ck_stopped) {
-            ck_stopped = false;
-            ck_setup(ay, az);                                    // start afresh: engage as usual
+        const uint8_t c = (uint8_t)Serial1.read();
+        if (ck_cmd_len > 0 && millis() - ck_cmd_since > CK_TM_CMD_TIMEOUT_MS) ck_cmd_len = 0;   // cut short
+        if (ck_cmd_len == 0) {
+            if (c == CK_TM_CMD_SYNC) {
+                ck_cmd[ck_cmd_len++] = c;
+                ck_cmd_since = millis();
+            } else if (c == CK_TM_CMD_STOP) {
+                ck_stop();
+            } else if (c == CK_TM_CMD_GO && ck_stopped) {
+                ck_stopped = false;
+                ck_motors_off();                                 // off until balancing engages (after a hold)
+                ck_setup(ay, az);                                // start afresh: engage as usual
+                ck_disarm();
+            }
+            continue;
+        }
+        ck_cmd[ck_cmd_len++] = c;
+        if (ck_cmd_len == CK_TM_CMD_BYTES) {
+            ck_cmd_len = 0;
+            uint8_t sum = 0;
+            for (uint8_t i = 1; i + 1 < CK_TM_CMD_BYTES; i++) sum += ck_cmd[i];
+            if (ck_cmd[1] == CK_TM_VERSION && sum == ck_cmd[CK_TM_CMD_BYTES - 1]) ck_packet(ck_cmd);
         }
     }
 }
@@ -273,7 +458,29 @@ void setup() {
     Wire.setClock(CK_I2C_CLOCK);
     Wire.setWireTimeout(CK_FS_I2C_TIMEOUT_US, true);             // a stuck bus resets the TWI
     int16_t ay = 0, az = 0, gx = 0;
-    if (!ck_mpu_init(&ay, &az, &gx)) ck_enter_fault(CK_FS_BLINK_ABSENT);
+    if (!ck_mpu_init(&ay, &az, &gx)) {
+        ck_enter_fault(CK_FS_BLINK_ABSENT);
+    } else {
+        if (!ck_cal_load()) {                                    // a new chip, or a damaged record
+            while (!ck_calibrate()) {                            // moved meanwhile: blink, then again
+                for (uint8_t i = 0; i < CK_FS_BLINK_CALIBRATE; i++) {
+                    CK_HIGH(CK_LED_PORT, CK_LED_BIT);
+                    delay(CK_FS_BLINK_ON_MS);
+                    CK_LOW(CK_LED_PORT, CK_LED_BIT);
+                    delay(CK_FS_BLINK_STEP_MS - CK_FS_BLINK_ON_MS);
+                }
+            }
+        }
+        // Wait until the robot is held still: the first engage then happens in loop()'s first
+        // period if it is near upright.
+        while (ck_still_reads < CK_FS_STILL_READS) {
+            delayMicroseconds(CK_SAMPLE_TIME_US);
+            if (!ck_read(&ay, &az, &gx)) break;                  // lost: loop() finds it so
+            ck_still_reads = labs((long)gx) <= CK_FS_STILL_LSB ? ck_still_reads + 1 : 0;
+        }
+        ck_engage_allowed = ck_still(gx, atan2((real_t)ay, (real_t)az) * RAD_TO_DEG);
+        if (!ck_engage_allowed) ck_still_reads = 0;              // still, but not near upright
+    }
     ck_setup(ay, az);
 
     // Timers 1 and 3: CTC on OCRnA, counting at F_CPU / prescaler; longest period, motors stopped.
@@ -289,6 +496,7 @@ void setup() {
     TIMSK3 |= (1 << OCIE3A);
 
     ck_previous_time = micros();
+    ck_running = 1;
 }
 
 void loop() {
@@ -306,19 +514,24 @@ void loop() {
             if (ck_mpu_present() && ck_mpu_init(&ay, &az, &gx)) {   // a quick WHO_AM_I first
                 ck_fault = 0;
                 ck_setup(ay, az);                                // start afresh: engage as usual
-                ck_balancing_changed(false);
+                ck_balancing_changed(false);                     // and only once still again
                 ck_previous_time = micros();
             }
         }
         return;
     }
-    if (!ck_mpu_read(&ay, &az, &gx)) {                           // the sensor is lost: let go at once
+    if (!ck_read(&ay, &az, &gx)) {                               // the sensor is lost: let go at once
         ck_enter_fault(CK_FS_BLINK_LOST);
         ck_last_retry = millis();
         return;
     }
     ck_commands(ay, az);
     if (!ck_stopped) ck_loop(ay, az, gx, dt);
+    else ck_observe(ay, az, gx, dt);                             // stopped: keep the tilt estimate going
+    if (!ck_balancing && !ck_engage_allowed) {                   // still near upright for a moment?
+        ck_still_reads = ck_still(gx, ck_current_angle) ? ck_still_reads + 1 : 0;   // this period's estimate
+        if (ck_still_reads >= CK_FS_STILL_READS) ck_engage_allowed = true;
+    }
     if (++ck_tm_count >= CK_TM_EVERY) {
         ck_tm_count = 0;
         ck_telemetry(gx);

@@ -25,8 +25,10 @@ real_t ck_control_output;
 real_t ck_current_angle;
 real_t ck_target_angle;
 bool ck_balancing;
+bool ck_engage_allowed = true;
 
-static real_t ck_angle, ck_previous_angle, ck_angle_offset, ck_gyro_rate;
+static real_t ck_angle, ck_previous_angle, ck_gyro_rate;
+static real_t ck_angle_offset;                     // the trim, degrees: kept across restarts
 static real_t ck_current_speed, ck_angular_velocity, ck_estimated_speed, ck_speed_filtered;
 static real_t ck_steering, ck_throttle;
 static bool ck_stability_status, ck_speed_status;
@@ -88,6 +90,10 @@ ${UNITS_CODE}
 // ---------------------------------------------------------------- the balance law: ${LAW_NAME}
 ${LAW_CODE}
 
+// ---------------------------------------------------------------- the parameters a host may set
+const ck_param ck_params[] = {{"trim", &ck_angle_offset}, CK_LAW_PARAMS};
+const uint8_t ck_param_count = sizeof ck_params / sizeof ck_params[0];
+
 // ---------------------------------------------------------------- computeAngle (Eq. (103)'s filter)
 static real_t ck_compute_angle(int16_t ay, int16_t az, int16_t gx, real_t dt) {
     const real_t roll = atan2((real_t)ay, (real_t)az) * CK_RAD_TO_DEG;
@@ -138,7 +144,7 @@ void ck_setup(int16_t ay, int16_t az) {
     }
     ck_clear_steps();
     ck_control_output = ck_current_angle = ck_target_angle = 0;
-    ck_previous_angle = ck_angle_offset = ck_gyro_rate = 0;
+    ck_previous_angle = ck_gyro_rate = 0;
     ck_current_speed = ck_angular_velocity = ck_estimated_speed = ck_speed_filtered = 0;
     ck_steering = ck_throttle = 0;
     ck_balancing = false;
@@ -147,6 +153,13 @@ void ck_setup(int16_t ay, int16_t az) {
     ck_steer_ramp.reset(CK_STEER_RAMP_INC, CK_STEER_RAMP_DEC, CK_STEER_RAMP_LIMIT);
     ck_law_setup();
     ck_angle = atan2((real_t)ay, (real_t)az) * CK_RAD_TO_DEG;            // setInitialAngle()
+}
+
+// While the board program keeps the routine stopped: the tilt estimate only (for its telemetry and
+// the fall test), no engage and no command.
+void ck_observe(int16_t ay, int16_t az, int16_t gx, real_t dt) {
+    ck_previous_angle = ck_current_angle;
+    ck_current_angle = ck_compute_angle(ay, az, gx, dt) + ck_angle_offset;
 }
 
 void ck_loop(int16_t ay, int16_t az, int16_t gx, real_t dt) {
@@ -158,7 +171,7 @@ void ck_loop(int16_t ay, int16_t az, int16_t gx, real_t dt) {
     ck_speed_filtered = CK_SPEED_FILTER_KEEP * ck_speed_filtered + CK_SPEED_FILTER_NEW * ck_estimated_speed;
 
     // Start balancing when the robot is close to upright.
-    if (!ck_balancing && fabs(ck_current_angle) < CK_ENGAGE_ANGLE && ck_stability_status) {
+    if (!ck_balancing && fabs(ck_current_angle) < CK_ENGAGE_ANGLE && ck_stability_status && ck_engage_allowed) {
         ck_balancing = true;
         ck_law_reset();
         ck_balancing_changed(true);

@@ -26,11 +26,27 @@ extern real_t ck_control_output;       // controlOutput
 extern real_t ck_current_angle;        // currentAngle, degrees
 extern real_t ck_target_angle;         // targetAngle, degrees
 extern bool ck_balancing;
+// The board program's engage gate (the fail-safe's "still, near upright, for a moment"): balancing
+// starts only while it is true. Always true on the host, as in the course's Python mirror.
+extern bool ck_engage_allowed;
+
+// The parameters a host may read and set over the serial link (protocol version 2): the trim
+// (an offset added to the estimated tilt, degrees) first, then the law's gains.
+struct ck_param {
+    const char *name;
+    real_t *value;
+};
+extern const ck_param ck_params[];
+extern const uint8_t ck_param_count;
+// Called after a parameter was written (a law that copies its gains refreshes them).
+void ck_params_changed();
 
 // setup(): the initial angle from one accelerometer reading, the gains as loaded.
 void ck_setup(int16_t ay, int16_t az);
 // loop(): one control period, from the IMU reading to the two timer periods.
 void ck_loop(int16_t ay, int16_t az, int16_t gx, real_t dt);
+// A period while stopped: the tilt estimate only.
+void ck_observe(int16_t ay, int16_t az, int16_t gx, real_t dt);
 
 // Hooks the board program defines (pins and timer registers); empty on the host.
 void ck_motor_changed(uint8_t motor);

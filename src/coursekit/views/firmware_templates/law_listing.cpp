@@ -39,11 +39,23 @@ static void ck_law_reset() {
     ck_stability_pid.reset();
 }
 
+// The gains as loaded, which a host may set (setPID's rule applies: a negative gain becomes 0).
+static real_t ck_listing_gains[6] = {CK_SPEED_KP, CK_SPEED_KI, CK_SPEED_KD,
+                                     CK_STABILITY_KP, CK_STABILITY_KI, CK_STABILITY_KD};
+
+void ck_params_changed() {
+    ck_speed_pid.set_gains(ck_listing_gains[0], ck_listing_gains[1], ck_listing_gains[2]);
+    ck_stability_pid.set_gains(ck_listing_gains[3], ck_listing_gains[4], ck_listing_gains[5]);
+}
+
+#define CK_LAW_PARAMS {"speed_kp", &ck_listing_gains[0]}, {"speed_ki", &ck_listing_gains[1]}, \
+    {"speed_kd", &ck_listing_gains[2]}, {"stab_kp", &ck_listing_gains[3]}, {"stab_ki", &ck_listing_gains[4]}, \
+    {"stab_kd", &ck_listing_gains[5]}
+
 static void ck_law_setup() {
     ck_speed_ramp.reset(CK_SPEED_RAMP_INC, CK_SPEED_RAMP_DEC, CK_SPEED_RAMP_LIMIT);
     ck_angle_ramp.reset(CK_ANGLE_RAMP_INC, CK_ANGLE_RAMP_DEC, CK_ANGLE_RAMP_LIMIT);
-    ck_speed_pid.set_gains(CK_SPEED_KP, CK_SPEED_KI, CK_SPEED_KD);
-    ck_stability_pid.set_gains(CK_STABILITY_KP, CK_STABILITY_KI, CK_STABILITY_KD);
+    ck_params_changed();
     ck_law_reset();
 }
 

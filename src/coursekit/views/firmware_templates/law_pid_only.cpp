@@ -6,3 +6,6 @@ static void ck_law_setup() {
 }
 
 static real_t ck_law_update(real_t) { return ck_pid_update(); }
+
+#define CK_LAW_PARAMS {"kp", &ck_pid.kp}, {"ki", &ck_pid.ki}, {"kd", &ck_pid.kd}, {"tau", &ck_pid.tau}
+void ck_params_changed() {}

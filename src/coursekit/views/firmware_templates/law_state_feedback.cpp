@@ -6,6 +6,7 @@
 static real_t ck_sf_x[CK_SF_N];
 static real_t ck_sf_u, ck_sf_w;
 static bool ck_sf_fresh;
+static real_t ck_sf_k[CK_SF_N] = {CK_SF_K[0], CK_SF_K[1], CK_SF_K[2], CK_SF_K[3]};   // a host may set them
 
 static void ck_law_reset() {
     for (uint8_t i = 0; i < CK_SF_N; i++) ck_sf_x[i] = 0;
@@ -46,7 +47,10 @@ static real_t ck_law_update(real_t) {
     }
     ck_sf_x[CK_SF_WHEEL_RATE] = w_now;
     real_t kx = 0;
-    for (uint8_t i = 0; i < CK_SF_N; i++) kx += CK_SF_K[i] * (ck_sf_x[i] - CK_SF_REFERENCE[i]);
+    for (uint8_t i = 0; i < CK_SF_N; i++) kx += ck_sf_k[i] * (ck_sf_x[i] - CK_SF_REFERENCE[i]);
     const real_t accel = -kx;
     return ck_to_speed(w_now + accel * CK_SF_T);
 }
+
+#define CK_LAW_PARAMS {"k1", &ck_sf_k[0]}, {"k2", &ck_sf_k[1]}, {"k3", &ck_sf_k[2]}, {"k4", &ck_sf_k[3]}
+void ck_params_changed() {}
