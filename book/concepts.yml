@@ -121,6 +121,10 @@ concepts:
     term: Nyquist frequency
     signs: ['Nyquist frequency']
     glossary: true
+  processor-in-the-loop:
+    term: processor in the loop
+    pt: processador no laço
+    signs: ['processor in the loop', 'processor-in-the-loop']
   complementary-filter:
     term: complementary filter
     pt: filtro complementar
@@ -276,7 +280,7 @@ chapters:
            sample-time, specific-force, state-space, transfer-function, tustin, zero-order-hold]
   notebooks/10_balancing:
     teaches: [system-type, nyquist-frequency, bode, gain-margin, nyquist-plot, sensitivity,
-              sensitivity-functions, bode-integral, crossover-window]
+              sensitivity-functions, bode-integral, crossover-window, processor-in-the-loop]
     uses: [angle-condition, brysons-rule, closed-loop, complementary-filter, controllability, crossover,
            estimator, hidden-pole, lqr, observability, relative-degree,
            linearization, magnitude-condition, pid, poles-stability, root-locus, sample-time,
