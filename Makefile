@@ -18,7 +18,7 @@ JOBS   ?= auto
 export MPLBACKEND := Agg
 export PYDEVD_DISABLE_FILE_VALIDATION := 1
 
-.PHONY: book test pdf lab serve audit execute lock clean venv slides
+.PHONY: book test pdf lab serve audit execute lock clean venv assignments slides
 
 venv: $(STAMP)
 
@@ -89,6 +89,15 @@ serve: $(STAMP)
 ## audit: recompute every published claim and compare with the book's verdicts
 audit: $(STAMP)
 	$(PY) -m coursekit audit
+
+## assignments: every chapter's checked exercises as a self-grading otter-grader assignment in
+## _build/assignments/chNN/: student/assignment_chNN.ipynb to hand out (statements, starter cells
+## and the chapter's code they use; no solutions, no hidden tests) and autograder.zip, whose hidden
+## tests grade with coursekit.exercises; the build fails unless every solution earns full marks.
+## Grade handed-in notebooks (no Docker) into a CSV, one row per student and exercise:
+## $(PY) -m coursekit.assignments grade SUBMISSIONS_DIR --out grades.csv
+assignments: $(STAMP)
+	$(PY) -m coursekit.assignments build --out _build/assignments --jobs 2
 
 ## execute: re-run every notebook top to bottom in a fresh kernel and store its outputs
 ## (after changing coursekit or a claim, so that nbval compares against fresh outputs)
