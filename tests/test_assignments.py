@@ -14,6 +14,7 @@ from __future__ import annotations
 
 import csv
 import json
+import os
 import re
 import zipfile
 from pathlib import Path
@@ -87,7 +88,12 @@ def _plan(chapter: int) -> dict[str, dict[str, tuple[str, tuple[int, str]]]]:
 @pytest.fixture(scope="module")
 def built(tmp_path_factory):
     out = tmp_path_factory.mktemp("assignments")
-    build.build_all(out, list(CHAPTERS), jobs=2)   # otter checks that every solution earns full marks
+    here = os.getcwd()
+    os.chdir(out.parent)                # relative paths, as `make assignments` gives them
+    try:
+        build.build_all(Path(out.name), list(CHAPTERS), jobs=2)   # otter checks every solution earns full marks
+    finally:
+        os.chdir(here)
     return out
 
 
@@ -109,7 +115,13 @@ def graded(built, tmp_path_factory):
     (subs / "evasive-ch4.ipynb").write_text(json.dumps(_submission(nb4, {"ch4.ex1": evasive})))
     expected.update({("evasive-ch4", i): (0, "notebook timed out") for i in _ids(4)})
     (subs / "garbage.ipynb").write_text("{ this is not a notebook")
-    rows = grading.grade_folder(subs, built, cell_timeout=CELL_TIMEOUT, time_limit=TIME_LIMIT, jobs=2)
+    here = os.getcwd()
+    os.chdir(subs.parent)
+    try:
+        rows = grading.grade_folder(Path(subs.name), Path(built.name), cell_timeout=CELL_TIMEOUT,
+                                    time_limit=TIME_LIMIT, jobs=2)
+    finally:
+        os.chdir(here)
     csv_path = grading.write_csv(rows, built / "grades.csv")
     print(csv_path.read_text())
     return csv_path, expected
@@ -208,3 +220,10 @@ def test_the_starter_answers_in_its_own_variable():
     assert source.checked_name(own, "ch11.ex2") == "my_zeta"
     assert source._rename_answer("my_zeta = c / 2\nprint(my_zeta, obj.my_zeta)", "ch11.ex2", "my_zeta") == \
         "answer_ch11_ex2 = c / 2\nprint(answer_ch11_ex2, obj.my_zeta)"
+
+
+def test_grading_without_built_assignments_says_what_to_run(tmp_path, capsys):
+    from coursekit.assignments.__main__ import main
+
+    assert main(["grade", str(tmp_path), "--assignments", str(tmp_path / "none")]) == 2
+    assert "make assignments" in capsys.readouterr().err

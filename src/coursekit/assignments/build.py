@@ -39,8 +39,9 @@ only checks that the answer has the right form (a number, True or False, so many
 is right is graded later, by hidden tests. Run the notebook top to bottom before handing it in
 (*Restart Kernel and Run All*): it is graded by running it again, each cell with a time limit.
 
-The notebook needs the course package: open it in a clone of the course's repository (`make lab`),
-or where the course's wheel is installed.
+The notebook needs the course package and otter-grader: open it in a clone of the course's
+repository (`make lab`; its environment has both), or install the course's wheel and
+`pip install otter-grader`.
 """
 
 
@@ -137,7 +138,8 @@ def build_chapter(chapter: int, out: Path, *, run_tests: bool = True, notebooks:
     RuntimeError (with otter's output) if ``otter assign`` fails, for example when a solution no
     longer earns full marks (``run_tests``)."""
     src = read_chapter(chapter, notebooks)
-    here = Path(out) / assignment_name(chapter)
+    out = Path(out).resolve()          # otter assign runs in the chapter's folder
+    here = out / assignment_name(chapter)
     shutil.rmtree(here, ignore_errors=True)
     (here / "master").mkdir(parents=True)
     master = here / "master" / student_notebook(out, chapter).name
@@ -158,7 +160,7 @@ def build_all(out: Path, chapters: list[int] | None = None, *, jobs: int = 2, ru
     """Build every chapter's assignment (``chapters``: all by default), ``jobs`` at a time, and write
     ``out/index.json`` (per chapter: its exercises, their answer variables and points)."""
     chapters = chapters or [int(c[2:]) for c in CHAPTERS]
-    out = Path(out)
+    out = Path(out).resolve()
     out.mkdir(parents=True, exist_ok=True)
     with ThreadPoolExecutor(max(1, jobs)) as pool:
         futures = {ch: pool.submit(build_chapter, ch, out, run_tests=run_tests, notebooks=notebooks)

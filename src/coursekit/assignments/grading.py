@@ -109,7 +109,7 @@ def _kill_group(pid: int) -> None:
 def grade_submission(path: Path, student: str, assignments: Path, *, cell_timeout: float = 120.0,
                      time_limit: float = 900.0) -> list[Row]:
     """Grade one submission (see the module); never raises for what the submission does."""
-    path = Path(path)
+    path, assignments = Path(path).resolve(), Path(assignments).resolve()   # the worker runs elsewhere
     try:
         nb = _read_notebook(path)
     except (OSError, ValueError, zipfile.BadZipFile) as e:
