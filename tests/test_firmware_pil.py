@@ -228,8 +228,8 @@ from coursekit.views.firmware_pil import budget  # noqa: E402
 
 #: Designs whose worst case is over half the period today (measured; see the closing note of
 #: issue 23): strict, so that a faster image turns the mark into a failure to remove.
-OVER_BUDGET = {"LQR": "its observer and gains take about 29,500 cycles per tick in float32 (a telemetry frame "
-                      "included): 58.9 % of the period in the worst case"}
+OVER_BUDGET = {"LQR": "its observer and gains take about 29,800 cycles per tick in float32 (a telemetry frame "
+                      "included): 59.3 % of the period in the worst case"}
 
 
 @pytest.mark.parametrize("design", bl.DESIGNS)
@@ -332,18 +332,15 @@ FAILSAFE_MUTANTS = {
 @pytest.mark.parametrize("name", sorted(FAILSAFE_MUTANTS))
 def test_a_fail_safe_mutant_fails_its_fault_scenario(name: str, design, work: Path, exe: Path) -> None:
     m, scenario = FAILSAFE_MUTANTS[name]
-    _, _, source = design
-    report = fb.build_for_board(_mutate(dict(source.files), source.sketch, m), work / "failsafe" / name.replace(" ", "_"),
-                                cache_dir=work / "objects")
-    assert report.ok, report.log
+    elf = _mutant_image(design, m, work, name.replace(" ", "_"))
     if scenario == "startup":
-        r = _fault_run(report.elf, exe, LYING, startup_cycles=SLOW_STARTUP_CYCLES)
+        r = _fault_run(elf, exe, LYING, startup_cycles=SLOW_STARTUP_CYCLES)
         assert r.enabled.any(), "the start-up scenario did not catch the mutant: it did not engage lying at 79 degrees"
     elif scenario == "lost":
-        r = _fault_run(report.elf, exe, Scenario(2.5, 3.0), fault=pil.Fault(vanish_s=1.5))
+        r = _fault_run(elf, exe, Scenario(2.5, 3.0), fault=pil.Fault(vanish_s=1.5))
         assert r.enabled[-1].any(), "the lost-sensor scenario did not catch the mutant: its drivers went off"
     else:
-        r = _fault_run(report.elf, exe, UPRIGHT, fault=pil.Fault(whoami=0x70))
+        r = _fault_run(elf, exe, UPRIGHT, fault=pil.Fault(whoami=0x70))
         assert r.enabled.any(), "the wrong-chip scenario did not catch the mutant: it did not run the motors"
 
 
@@ -472,13 +469,19 @@ def test_the_image_engages_only_when_held_still_near_upright(image: Path, exe: P
     assert not any(f.armed for f in frames if f.t_ms / 1000 < SWING[-1][0])
 
 
-def test_a_firmware_without_the_still_check_engages_while_swung(design, work: Path, exe: Path) -> None:
+def _mutant_image(design, m: Mutant, work: Path, name: str) -> Path:
+    """The recommended design's image with the board-code mutant ``m`` (it must build)."""
     _, _, source = design
-    m = Mutant("ino", "if (ck_still_reads >= CK_FS_STILL_READS) ck_engage_allowed = true;", "ck_engage_allowed = true;")
-    report = fb.build_for_board(_mutate(dict(source.files), source.sketch, m), work / "failsafe" / "no_still_check",
+    report = fb.build_for_board(_mutate(dict(source.files), source.sketch, m), work / "failsafe" / name,
                                 cache_dir=work / "objects")
     assert report.ok, report.log
-    r = pil.run(report.elf, Scenario(4.5, SWING[0][1]), HARDWARE, exe=exe, eeprom=CALIBRATED, hand=_hand,
+    return report.elf
+
+
+def test_a_firmware_without_the_still_check_engages_while_swung(design, work: Path, exe: Path) -> None:
+    m = Mutant("ino", "if (ck_still_reads >= CK_FS_STILL_READS) ck_engage_allowed = true;", "ck_engage_allowed = true;")
+    elf = _mutant_image(design, m, work, "no_still_check")
+    r = pil.run(elf, Scenario(4.5, SWING[0][1]), HARDWARE, exe=exe, eeprom=CALIBRATED, hand=_hand,
                 keep_going=True)
     problems = _engage_problems(r)
     print(f"\nno still check: {problems}")
@@ -545,13 +548,65 @@ def test_a_robot_moved_during_its_calibration_is_measured_again(image: Path, exe
 
 
 def test_a_firmware_that_ignores_its_calibration_reads_the_chips_offset_as_motion(design, work: Path, exe: Path) -> None:
-    _, _, source = design
     m = Mutant("ino", "const long g = (long)*gx - ck_cal.gyro[0];", "const long g = (long)*gx;")
-    report = fb.build_for_board(_mutate(dict(source.files), source.sketch, m), work / "failsafe" / "no_offset",
-                                cache_dir=work / "objects")
-    assert report.ok, report.log
-    r = pil.run(report.elf, HELD, NOISY, exe=exe, hand=_held, keep_going=True, gyro_offset=CHIP_OFFSET,
-                eeprom=pil.calibrated_eeprom(NOISY, CHIP_OFFSET))
+    r = pil.run(_mutant_image(design, m, work, "no_offset"), HELD, NOISY, exe=exe, hand=_held, keep_going=True,
+                gyro_offset=CHIP_OFFSET, eeprom=pil.calibrated_eeprom(NOISY, CHIP_OFFSET))
     frames = tm.frames(r.serial)[0]
     assert abs(float(np.mean([f.gx for f in frames])) - CHIP_OFFSET) < 10     # the offset as a rate
     assert abs(frames[-1].tilt_deg - 20.0) > 1.0                               # and the tilt drifts off
+
+
+# ------------------------------------------------------------------------------ a chip that stops mid-read
+def test_a_chip_that_stops_in_the_middle_of_a_read_lets_go_at_once_and_comes_back(image: Path, exe: Path) -> None:
+    """From 1.5 s the chip answers no byte of a read: simavr's TWI then completes each byte with what
+    its data register holds, so the firmware reads one value fourteen times over (a real bus left by
+    a chip reads as its pull-ups, 0xFF). The image takes it for a lost sensor: both drivers off within
+    a period, the blink code in the telemetry, and the sensor tried again until it answers."""
+    stuck, unstuck = 1.5, 2.5
+    r = _fault_run(image, exe, Scenario(4.0, 3.0), fault=pil.Fault(stuck_s=stuck, unstuck_s=unstuck))
+    t = r.t + r.setup_cycle / pil.CLOCK_HZ
+    assert r.enabled[t < stuck].any(axis=1)[-1]                          # balancing until then
+    assert not r.enabled[t > stuck + 2 * HARDWARE.loop_period].any()     # let go within a period or two
+    frames = tm.frames(r.serial)[0]
+    during = [f for f in frames if stuck + 0.02 < f.t_ms / 1000 < unstuck]
+    assert during and all(f.fault == FAILSAFE["BLINK_LOST"] and not f.balancing for f in during)
+    after = [f for f in frames if f.t_ms / 1000 > unstuck + 0.4]
+    assert after and all(f.fault == 0 and not f.balancing for f in after)   # back, on the floor: no engage
+    assert r.samples[-1].whoami_reads >= 2 and r.fell
+
+
+def test_a_firmware_that_trusts_any_bytes_drives_on_a_stuck_chip(design, work: Path, exe: Path) -> None:
+    m = Mutant("ino", "if (!ck_mpu_read_bytes(CK_MPU_ACCEL_XOUT_H, b, 14) || ck_uniform(b, 14)) return false;",
+               "if (!ck_mpu_read_bytes(CK_MPU_ACCEL_XOUT_H, b, 14)) return false;")
+    r = _fault_run(_mutant_image(design, m, work, "trusts_any_bytes"), exe, Scenario(2.0, 3.0),
+                   fault=pil.Fault(stuck_s=1.5))
+    t = r.t + r.setup_cycle / pil.CLOCK_HZ
+    assert r.enabled[(t > 1.55) & (t < 1.65)].any(), "the stuck-chip scenario did not catch the mutant"
+
+
+def test_a_stuck_bus_times_out_lets_go_and_recovers(image: Path, exe: Path) -> None:
+    """From 1.5 s to 2.5 s the bus is held low: the TWI never reports the end of a step. The Wire
+    timeout gets the loop out of each wait: both drivers off within a period or two, the telemetry
+    goes on with the blink code, and once the bus is free the sensor answers again."""
+    stall, free = 1.5, 2.5
+    r = _fault_run(image, exe, Scenario(4.0, 3.0), fault=pil.Fault(stall_s=stall, unstall_s=free))
+    t = r.t + r.setup_cycle / pil.CLOCK_HZ
+    assert r.enabled[t < stall].any(axis=1)[-1]
+    assert not r.enabled[t > stall + 2 * HARDWARE.loop_period].any()
+    frames = tm.frames(r.serial)[0]
+    during = [f for f in frames if stall + 0.02 < f.t_ms / 1000 < free]
+    assert len(during) >= 0.8 * (free - stall - 0.02) / (4 * HARDWARE.loop_period)   # the loop runs on
+    assert all(f.fault == FAILSAFE["BLINK_LOST"] for f in during)
+    assert any(f.fault == 0 for f in frames if f.t_ms / 1000 > free + 0.4)             # recovered
+
+
+def test_a_firmware_without_the_wire_timeout_hangs_on_a_stuck_bus_with_its_motors_running(design, work: Path,
+                                                                                          exe: Path) -> None:
+    m = Mutant("ino", "    Wire.setWireTimeout(CK_FS_I2C_TIMEOUT_US, true);             // a stuck bus resets the TWI\n",
+               "")
+    r = _fault_run(_mutant_image(design, m, work, "no_wire_timeout"), exe, Scenario(2.5, 3.0),
+                   fault=pil.Fault(stall_s=1.5))
+    t = r.t + r.setup_cycle / pil.CLOCK_HZ
+    frames = tm.frames(r.serial)[0]
+    assert not [f for f in frames if f.t_ms / 1000 > 1.6], "the loop went on: the mutant was not caught"
+    assert r.enabled[t > 1.6].all(), "the drivers went off: the mutant was not caught"

@@ -20,7 +20,8 @@ from coursekit.views.audit import audit_table
 
 
 def _parser() -> argparse.ArgumentParser:
-    parser = argparse.ArgumentParser(prog="python -m coursekit", description=__doc__.splitlines()[0])
+    parser = argparse.ArgumentParser(prog="python -m coursekit", description="The course's command line: the audit "
+                                     "of the sources' published numbers, and the robot's host tool.")
     parser.add_argument("--version", action="version", version=f"coursekit {__version__}")
     sub = parser.add_subparsers(dest="command", required=True)
     audit = sub.add_parser("audit", help="recompute every published claim and compare verdicts")

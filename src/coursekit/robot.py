@@ -318,9 +318,15 @@ class LivePlot:
 
 # ---------------------------------------------------------------------------- the command line
 def _parser() -> argparse.ArgumentParser:
-    p = argparse.ArgumentParser(prog="python -m coursekit robot", description=__doc__.splitlines()[0])
+    p = argparse.ArgumentParser(
+        prog="python -m coursekit robot",
+        description="Talk to the robot's serial link (protocol version 2): telemetry, its parameters (the trim "
+                    "and the law's gains), stop, start, hold, calibration.",
+        epilog="The actions run in this order: --calibrate, --set, --list, --get, --go, --hold, the recording "
+               "(--seconds, with --csv, --plot, --live), --stop. Example, the fall test on the emulated robot: "
+               "python -m coursekit robot pil --hold --seconds 1.5 --csv fall.csv")
     p.add_argument("port", help="the serial port (/dev/rfcomm0, /dev/ttyUSB0, COM5), or 'pil' for the PIL robot")
-    p.add_argument("--baud", type=int, default=115200)
+    p.add_argument("--baud", type=int, default=115200, help="the link's baud rate (default: 115200, the firmware's)")
     p.add_argument("--seconds", type=float, default=0.0, help="record this long (the robot's clock)")
     p.add_argument("--csv", help="write the recording to this CSV file")
     p.add_argument("--plot", help="save a plot of the recording to this image file")
@@ -333,7 +339,7 @@ def _parser() -> argparse.ArgumentParser:
     p.add_argument("--hold", action="store_true",
                    help="stop with the wheels locked, then record (the fall test: let go of the robot)")
     p.add_argument("--stop", action="store_true", help="stop at the end (both drivers off)")
-    p.add_argument("--timeout", type=float, default=10.0)
+    p.add_argument("--timeout", type=float, default=10.0, help="seconds to wait for an answer (default: 10)")
     p.add_argument("--pil-work", default=None, help="where 'pil' builds the firmware and harness")
     return p
 

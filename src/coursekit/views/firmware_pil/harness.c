@@ -4,8 +4,8 @@
  * The harness runs the exact image that would be flashed, at 16 MHz, with
  *   - an MPU-6050 on the TWI bus (address 0x68): a register file with auto-increment, WHO_AM_I,
  *     PWR_MGMT_1's reset and sleep bits, and a start-up delay after wake-up during which the
- *     sensor registers read 0; its 14 sensor bytes (ACCEL_XOUT_H .. GYRO_ZOUT_L) are set by the
- *     driver;
+ *     accelerometer and gyro registers read 0 (the temperature sensor answers); its 14 sensor bytes
+ *     (ACCEL_XOUT_H .. GYRO_ZOUT_L) are set by the driver;
  *   - the STEP, DIR and ENABLE pins of the two A4988 drivers: every rising edge of a STEP pin is
  *     counted with the levels its DIR and ENABLE pins have at that instant.
  * It speaks a line protocol on stdin/stdout with the Python driver:
@@ -67,7 +67,10 @@ static uint8_t sensors[N_SENSOR_BYTES];
 static int absent = 0, selected = 0, written = 0, reading_burst = 0, burst_bytes = 0;
 static uint8_t pointer = 0;
 static uint8_t whoami = MPU_ADDRESS;
-static uint64_t vanish_at = 0, return_at = 0;
+static uint64_t vanish_at = 0, return_at = 0, stuck_at = 0, unstuck_at = 0;
+static long stuck_reads = 0, stalls = 0;
+static uint64_t stall_at = 0, unstall_at = 0;
+#define TWI_VECTOR 36     /* the ATmega32U4's TWI_vect */
 static int awake = 0;
 static uint64_t wake_cycle = 0, startup_cycles = 0;
 static volatile int sample_started = 0;
@@ -102,7 +105,8 @@ static void reset_registers(void) {
 
 static uint8_t read_register(uint8_t reg) {
     if (reg >= REG_SENSORS && reg < REG_SENSORS + N_SENSOR_BYTES) {
-        if (!awake || avr->cycle - wake_cycle < startup_cycles) return 0;
+        const int temperature = reg == REG_SENSORS + 6 || reg == REG_SENSORS + 7;   /* TEMP_OUT_H, _L */
+        if (!awake || (avr->cycle - wake_cycle < startup_cycles && !temperature)) return 0;
         return sensors[reg - REG_SENSORS];
     }
     if (reg == REG_WHO_AM_I) whoami_reads++;
@@ -156,6 +160,10 @@ static void twi_hook(avr_irq_t *irq, uint32_t value, void *param) {
         written++;
     }
     if (v.u.twi.msg & TWI_COND_READ) {
+        if (stuck_at && avr->cycle >= stuck_at && !(unstuck_at && avr->cycle >= unstuck_at)) {
+            stuck_reads++;                                         /* holds SDA: the byte never comes */
+            return;
+        }
         uint8_t data = read_register(pointer);
         pointer = (pointer + 1) & 127;
         if (reading_burst) burst_bytes++;
@@ -264,6 +272,10 @@ int main(int argc, char **argv) {
         else if (!strcmp(argv[i], "--whoami") && i + 1 < argc) whoami = (uint8_t)strtoul(argv[++i], NULL, 0);
         else if (!strcmp(argv[i], "--vanish-after-cycles") && i + 1 < argc) vanish_at = strtoull(argv[++i], NULL, 10);
         else if (!strcmp(argv[i], "--return-after-cycles") && i + 1 < argc) return_at = strtoull(argv[++i], NULL, 10);
+        else if (!strcmp(argv[i], "--stuck-after-cycles") && i + 1 < argc) stuck_at = strtoull(argv[++i], NULL, 10);
+        else if (!strcmp(argv[i], "--stall-after-cycles") && i + 1 < argc) stall_at = strtoull(argv[++i], NULL, 10);
+        else if (!strcmp(argv[i], "--unstall-after-cycles") && i + 1 < argc) unstall_at = strtoull(argv[++i], NULL, 10);
+        else if (!strcmp(argv[i], "--unstuck-after-cycles") && i + 1 < argc) unstuck_at = strtoull(argv[++i], NULL, 10);
         else if (!strcmp(argv[i], "--mcu") && i + 1 < argc) mcu = argv[++i];
         else if (!strcmp(argv[i], "--frequency") && i + 1 < argc) frequency = (uint32_t)strtoul(argv[++i], NULL, 10);
         else if (!strcmp(argv[i], "--wait-pc") && i + 1 < argc) {
@@ -330,8 +342,15 @@ int main(int argc, char **argv) {
             const uint64_t limit = avr->cycle + strtoull(line + 4, NULL, 10);
             sample_started = 0;
             int release = 0;
+            avr_int_vector_t *v = NULL;                    /* the TWI's (the table is in registration order) */
+            for (int k = 0; k < avr->interrupts.vector_count; k++)
+                if (avr->interrupts.vector[k] && avr->interrupts.vector[k]->vector == TWI_VECTOR) v = avr->interrupts.vector[k];
             while (!sample_started && !release && avr->cycle < limit && state != cpu_Done && state != cpu_Crashed) {
                 state = run_one();
+                if (stall_at && avr->cycle >= stall_at && !(unstall_at && avr->cycle >= unstall_at)) {
+                    /* a bus held low: the TWI never reports the end of a step, its interrupt never runs */
+                    if (v && avr_is_interrupt_pending(avr, v)) { avr_clear_interrupt(avr, v); stalls++; }
+                }
                 if (release_addr && !released && avr->data[release_addr]) released = release = 1;
             }
             report(sample_started ? "sample" : release ? "release" : state == cpu_Crashed ? "crashed"

@@ -161,11 +161,19 @@ class Profile:
 class Fault:
     """A sensor fault for the harness to play: the chip answers another WHO_AM_I (``whoami``), or
     stops answering ``vanish_s`` seconds after power-up (a loose wire) and, with ``return_s``,
-    answers again from then on."""
+    answers again from then on; or, from ``stuck_s`` on (until ``unstuck_s``), it stops in the
+    middle of a read: it sends no byte, and simavr's TWI completes each with what its data register
+    holds (the same byte over and over); or, from ``stall_s`` on (until ``unstall_s``), the bus is
+    held low: the TWI never reports the end of a step (its interrupt is kept from running), and only
+    the firmware's Wire timeout gets it out of the wait."""
 
     whoami: int = 0x68
     vanish_s: float | None = None
     return_s: float | None = None
+    stuck_s: float | None = None
+    unstuck_s: float | None = None
+    stall_s: float | None = None
+    unstall_s: float | None = None
 
     def __post_init__(self) -> None:
         if validators.integer("whoami", self.whoami, 0) > 255:
@@ -175,6 +183,12 @@ class Fault:
         if self.return_s is not None:
             if self.vanish_s is None or not self.return_s > self.vanish_s:
                 raise ValueError(f"return_s must come after vanish_s, got {self.return_s!r} and {self.vanish_s!r}")
+        for start, end in (("stuck_s", "unstuck_s"), ("stall_s", "unstall_s")):
+            a, b = getattr(self, start), getattr(self, end)
+            if a is not None:
+                validators.positive(start, a)
+            if b is not None and (a is None or not b > a):
+                raise ValueError(f"{end} must come after {start}, got {b!r} and {a!r}")
 
     def arguments(self) -> list[str]:
         args = ["--whoami", str(self.whoami)]
@@ -182,6 +196,10 @@ class Fault:
             args += ["--vanish-after-cycles", str(int(self.vanish_s * CLOCK_HZ))]
         if self.return_s is not None:
             args += ["--return-after-cycles", str(int(self.return_s * CLOCK_HZ))]
+        for name, value in (("stuck-after", self.stuck_s), ("unstuck-after", self.unstuck_s),
+                            ("stall-after", self.stall_s), ("unstall-after", self.unstall_s)):
+            if value is not None:
+                args += [f"--{name}-cycles", str(int(value * CLOCK_HZ))]
         return args
 
 

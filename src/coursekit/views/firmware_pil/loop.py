@@ -30,6 +30,10 @@ TRACK = src.TABLE3_CHASSIS_WIDTH.value
 #: A student's hand: given the time since power-up (s), the tilt (deg) and tilt rate (deg/s) it
 #: holds the chassis at, or ``None`` when it does not touch it.
 Hand = Callable[[float], "tuple[float, float] | None"]
+#: The MPU-6050's temperature word at a room's 25 °C (register map, 4.18: degrees C = TEMP_OUT / 340
+#: + 36.53): the chip reads it while its accelerometer and gyro still start up and read 0.
+_TEMP_LSB_PER_DEG, _TEMP_OFFSET_DEG, ROOM_DEG = 340.0, 36.53, 25.0
+TEMPERATURE_WORD = round((ROOM_DEG - _TEMP_OFFSET_DEG) * _TEMP_LSB_PER_DEG)
 #: The byte the firmware sets at the end of setup() (board.ino's ``ck_running``).
 RELEASE_SYMBOL = "ck_running"
 
@@ -66,12 +70,12 @@ def full_scale_divisors(registers: bytes) -> tuple[int, int]:
 def _words(imu: ImuModel, heading_rate: float, divisors: tuple[int, int],
            gyro_offset: int = 0) -> tuple[int, int, int, int, int, int, int]:
     """The seven sensor words (ax ay az temp gx gy gz) the chip would send: the model's pitch-plane
-    reading, no sideways acceleration, the heading rate on the gyro's z axis, the temperature
-    word 0 (36.5 °C), each scaled to the full scale the firmware configured; ``gyro_offset`` (LSB at
-    ±250 deg/s) is the chip's own zero-rate offset on the x gyro."""
+    reading, no sideways acceleration, the heading rate on the gyro's z axis, the temperature word
+    of a room (:data:`TEMPERATURE_WORD`), each scaled to the full scale the firmware configured;
+    ``gyro_offset`` (LSB at ±250 deg/s) is the chip's own zero-rate offset on the x gyro."""
     r = imu.read()
     acc, gyro = divisors
-    return (0, _clip16(r.ay / acc), _clip16(r.az / acc), 0, _clip16((r.gx + gyro_offset) / gyro), 0,
+    return (0, _clip16(r.ay / acc), _clip16(r.az / acc), TEMPERATURE_WORD, _clip16((r.gx + gyro_offset) / gyro), 0,
             _clip16(heading_rate * imu.gyro_lsb / gyro))
 
 

@@ -19,7 +19,8 @@
 // - a failed read while running disables both drivers at once (ENABLE high: the
 //   wheels are let go), blinks CK_FS_BLINK_LOST times, and tries the sensor again; when
 //   it answers, the control routine starts afresh (ck_setup), so balancing engages
-//   only through the usual check;
+//   only through the usual check; a read whose 14 bytes are all the same is a failed one (a chip
+//   that stopped in the middle of a read leaves the byte the bus holds, over and over);
 // - balancing engages only once the robot has been still (the gyro under CK_FS_STILL_LSB) and
 //   within CK_FS_ARM_ANGLE of upright for CK_FS_STILL_READS periods in a row: at power-on,
 //   setup() waits for that before it lets loop() start; after a fall, a stop or a lost sensor,
@@ -108,10 +109,17 @@ static bool ck_mpu_present() {
     return ck_mpu_read_bytes(CK_MPU_WHO_AM_I, &id, 1) && id == CK_FS_WHO_AM_I_VALUE;
 }
 
+// All the bytes alike: what a bus left by a chip that stopped answering reads as (no chip measures it).
+static bool ck_uniform(const uint8_t *b, uint8_t n) {
+    for (uint8_t i = 1; i < n; i++)
+        if (b[i] != b[0]) return false;
+    return true;
+}
+
 // getMotion: ACCEL_XOUT_H .. GYRO_ZOUT_L in one burst; the loop needs ay, az and gx.
 static bool ck_mpu_read(int16_t *ay, int16_t *az, int16_t *gx) {
     uint8_t b[14];
-    if (!ck_mpu_read_bytes(CK_MPU_ACCEL_XOUT_H, b, 14)) return false;
+    if (!ck_mpu_read_bytes(CK_MPU_ACCEL_XOUT_H, b, 14) || ck_uniform(b, 14)) return false;
     *ay = (int16_t)((b[2] << 8) | b[3]);
     *az = (int16_t)((b[4] << 8) | b[5]);
     *gx = (int16_t)((b[8] << 8) | b[9]);
@@ -264,6 +272,7 @@ static void ck_motors_off() {
 
 static void ck_enter_fault(uint8_t code) {
     ck_motors_off();
+    ck_balancing = false;                                        // the control routine stops with them
     ck_disarm();
     if (!ck_fault) ck_fault_since = millis();
     ck_fault = code;
@@ -506,7 +515,7 @@ void loop() {
     } while (now - ck_previous_time < CK_SAMPLE_TIME_US);
     const real_t dt = (now - ck_previous_time) * 1.0e-6;
     ck_previous_time = now;
-    int16_t ay, az, gx;
+    int16_t ay = 0, az = 0, gx = 0;
     if (ck_fault) {                                              // no sensor: try it again now and then
         ck_blink();
         if (millis() - ck_last_retry >= CK_FS_RETRY_MS) {
@@ -518,21 +527,19 @@ void loop() {
                 ck_previous_time = micros();
             }
         }
-        return;
-    }
-    if (!ck_read(&ay, &az, &gx)) {                               // the sensor is lost: let go at once
+    } else if (!ck_read(&ay, &az, &gx)) {                        // the sensor is lost: let go at once
         ck_enter_fault(CK_FS_BLINK_LOST);
         ck_last_retry = millis();
-        return;
+    } else {
+        ck_commands(ay, az);
+        if (!ck_stopped) ck_loop(ay, az, gx, dt);
+        else ck_observe(ay, az, gx, dt);                         // stopped: keep the tilt estimate going
+        if (!ck_balancing && !ck_engage_allowed) {               // still near upright for a moment?
+            ck_still_reads = ck_still(gx, ck_current_angle) ? ck_still_reads + 1 : 0;   // this period's estimate
+            if (ck_still_reads >= CK_FS_STILL_READS) ck_engage_allowed = true;
+        }
     }
-    ck_commands(ay, az);
-    if (!ck_stopped) ck_loop(ay, az, gx, dt);
-    else ck_observe(ay, az, gx, dt);                             // stopped: keep the tilt estimate going
-    if (!ck_balancing && !ck_engage_allowed) {                   // still near upright for a moment?
-        ck_still_reads = ck_still(gx, ck_current_angle) ? ck_still_reads + 1 : 0;   // this period's estimate
-        if (ck_still_reads >= CK_FS_STILL_READS) ck_engage_allowed = true;
-    }
-    if (++ck_tm_count >= CK_TM_EVERY) {
+    if (++ck_tm_count >= CK_TM_EVERY) {                          // in a fault too: the host sees its code
         ck_tm_count = 0;
         ck_telemetry(gx);
     }
