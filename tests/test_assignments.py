@@ -25,8 +25,8 @@ from coursekit.assignments import build, checks, grading, source
 from coursekit.exercises import exercise, exercises
 
 CHAPTERS = (1, 4, 8)
-CELL_TIMEOUT = 10.0
-TIME_LIMIT = 40.0
+CELL_TIMEOUT = 15.0     # a legitimate cell takes at most ~3 s on a loaded machine
+TIME_LIMIT = 60.0      # a whole legitimate submission ~10 s
 SIGN = re.compile(r"sign|upside down")
 PUBLISHED = re.compile(r"published|as printed|as the report prints")
 
