@@ -168,7 +168,8 @@ def _expected_seconds(path: Path) -> float:
 
 #: Long test files that need no built book (the explorer's browser test builds its own page):
 #: they run right after the notebooks, while the book waits for the last notebook.
-LEAD_FILES = ("test_notebooks.py", "test_cli.py", "test_explorer_web.py", "test_firmware_pil.py", "test_robot_host.py")
+LEAD_FILES = ("test_notebooks.py", "test_cli.py", "test_explorer_web.py", "test_firmware_pil.py", "test_assignments.py",
+              "test_robot_host.py")
 #: The book test file that goes first: whichever worker takes it builds the book, while the other
 #: goes on with the tests that need no book.
 FIRST_BOOK_FILE = "test_book_build.py"

@@ -30,7 +30,8 @@ LAYERS = (
 )
 #: Top-level modules outside the layers: the command line, the Sphinx extension and the
 #: book build driver.
-ON_TOP = ("__main__", "sphinx_offline", "sphinx_a11y", "sphinx_layout", "booktools", "printbook", "slides")
+ON_TOP = ("__main__", "sphinx_offline", "sphinx_a11y", "sphinx_layout", "booktools", "printbook", "slides",
+          "assignments")
 #: Below them and above the views: the robot's host tool (the command line calls it; it uses the
 #: firmware's serial protocol and the PIL robot of coursekit.views).
 TOOLS = ("robot",)
