@@ -4,8 +4,9 @@ Run from the repository root: ``.venv/bin/python benchmarks/browser_explorer.py`
 
 Scenario, for each plant version the explorer offers (robot as published and corrected,
 propeller): a page (1280 x 900) with the explorer of ``coursekit.views.explorer_web``
-(``explorer.js`` and the plant data of ``static_state()``, served from a temporary folder
-by a loopback HTTP server), the plant chosen with its button, then ``N_DRAGS`` scripted
+(the one module of ``bundle()``, as every host loads it, and the plant data of
+``static_state()``, served from a temporary folder by a loopback HTTP server), the plant
+chosen with its button, then ``N_DRAGS`` scripted
 drags of the PD zero with the mouse: one press on the zero, ``N_DRAGS`` moves of the
 pointer sweeping it back and forth over a range around its starting place, each move
 followed by the next animation frame, then the release.
@@ -118,7 +119,7 @@ def main() -> int:
     from playwright.sync_api import sync_playwright
 
     site = Path(tempfile.mkdtemp(prefix="explorer-bench-"))
-    shutil.copy(ew.EXPLORER_JS, site / "explorer.js")
+    (site / "explorer.js").write_text(ew.bundle(), encoding="utf-8")  # the module the hosts load
     (site / "index.html").write_text(
         PAGE.replace("__STATE__", json.dumps(ew.static_state()).replace("</", "<\\/")), encoding="utf-8")
     server = ThreadingHTTPServer(("127.0.0.1", 0), functools.partial(_Quiet, directory=str(site)))

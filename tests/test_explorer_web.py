@@ -7,7 +7,7 @@ exact starting design; :func:`~coursekit.views.explorer_web.reference` is
 refuses bad input with a :class:`ValueError` naming the parameter.
 
 Browser side (``@pytest.mark.browser``): a standalone harness page in ``tmp_path`` (the
-module, the plant JSON and axe-core, served by a loopback HTTP server; no book build) and
+module as every host loads it, :func:`~coursekit.views.explorer_web.bundle`, the plant JSON and axe-core, served by a loopback HTTP server; no book build) and
 
 * **agreement**: for each plant version, a grid of at least 100 positions (PD zero, PI zero,
   gain, sample time; a zero on each plant pole, zeros at the origin, a zero below the design
@@ -150,12 +150,12 @@ def test_reference_refuses_a_missing_parameter() -> None:
 
 
 def test_the_module_holds_no_published_number() -> None:
-    js = ew.EXPLORER_JS.read_text(encoding="utf-8")
+    js = ew.bundle()   # every module of the explorer
     for plant in ew.plants_data():
         for value in [*plant["num"], *plant["den"], *plant["defaults"].values()]:
             text = repr(float(value)).rstrip("0").rstrip(".")
             if len(text.replace("-", "").replace(".", "").lstrip("0")) >= 3:
-                assert text not in js, f"{text} (from {plant['id']}) is typed in explorer.js"
+                assert text not in js, f"{text} (from {plant['id']}) is typed in the explorer's modules"
 
 
 # =========================================================================== the grid
@@ -334,7 +334,7 @@ def _missing(reason: str) -> None:
 @pytest.fixture(scope="module")
 def harness_url(tmp_path_factory: pytest.TempPathFactory):
     site = tmp_path_factory.mktemp("explorer_web")
-    shutil.copy(ew.EXPLORER_JS, site / "explorer.js")
+    (site / "explorer.js").write_text(ew.bundle(), encoding="utf-8")  # the one module the hosts load
     if AXE.is_file():
         shutil.copy(AXE, site / "axe.min.js")
     state = json.dumps(ew.static_state()).replace("</", "<\\/")

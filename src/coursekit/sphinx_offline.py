@@ -11,11 +11,12 @@ the TeX extensions it may load on demand, and the ``ui``/``a11y`` components its
 context menu loads.
 
 **The explorer.** The root-locus explorer (:mod:`coursekit.views.explorer_widget`) is
-one ES module, ``coursekit/views/explorer_web/explorer.js``; a page embeds it as a
-``<div class="ck-explorer">`` whose inline module script imports
-``../_static/coursekit-explorer.js``. This extension copies the module there at the
-end of the build, once per site (however many explorers there are). It has no
-dependencies, so nothing else is shipped for it.
+one ES module, :func:`coursekit.views.explorer_web.bundle` (the entry
+``coursekit/views/explorer_web/explorer.js`` with the modules it imports, as one file); a
+page embeds it as a ``<div class="ck-explorer">`` whose inline module script imports
+``../_static/coursekit-explorer.js``. This extension writes the bundle there at the
+end of the build, once per site (however many explorers there are), and checks at the
+start that it builds. It has no dependencies, so nothing else is shipped for it.
 
 **Font Awesome.** pydata-sphinx-theme puts ``_static/scripts/fontawesome.js``
 (1.5 MB, icons as SVG) on every page; its stylesheet already draws the same icons
@@ -73,18 +74,29 @@ def copy_mathjax(dest: Path) -> Path:
     return dest / "tex-chtml.js"
 
 
-#: The explorer's browser module in the package, and where the built site serves it.
+#: The explorer's entry module in the package, and where the built site serves its bundle.
 EXPLORER_JS = Path(__file__).resolve().parent / "views" / "explorer_web" / "explorer.js"
 EXPLORER_STATIC = "coursekit-explorer.js"
 
 
-def copy_explorer(static_dir: Path, source: Path = EXPLORER_JS) -> Path:
-    """Copy the explorer's module into ``static_dir`` as :data:`EXPLORER_STATIC`."""
+def _explorer_bundle(source: Path) -> str:
+    """The one-file module of the entry ``source`` (RuntimeError if it is missing or does not bundle)."""
+    from coursekit.views.explorer_web import jsmodules
+
     if not source.is_file():
         raise RuntimeError(f"the explorer's module is missing: {source}")
+    try:
+        return jsmodules.bundle(source)
+    except ValueError as exc:
+        raise RuntimeError(str(exc)) from exc
+
+
+def copy_explorer(static_dir: Path, source: Path = EXPLORER_JS) -> Path:
+    """Write the explorer's module (the bundle of the entry ``source``) into ``static_dir`` as :data:`EXPLORER_STATIC`."""
+    text = _explorer_bundle(source)
     static_dir.mkdir(parents=True, exist_ok=True)
     target = static_dir / EXPLORER_STATIC
-    shutil.copy2(source, target)
+    target.write_text(text, encoding="utf-8")
     return target
 
 
@@ -99,8 +111,7 @@ def _config_inited(app: Any, config: Any) -> None:
                            "coursekit_fontawesome_js": bool(config.coursekit_fontawesome_js)}
     mathjax_path_check = mathjax_es5_dir()  # fail at start, not at the end of a long build
     del mathjax_path_check
-    if not EXPLORER_JS.is_file():
-        raise RuntimeError(f"the explorer's module is missing: {EXPLORER_JS}")
+    _explorer_bundle(EXPLORER_JS)  # missing or not bundling: fail at start too
 
 
 def _build_finished(app: Any, exception: BaseException | None) -> None:

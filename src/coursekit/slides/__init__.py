@@ -54,7 +54,6 @@ DEFAULT_OUT = Path("_build") / "slides"
 EXECUTED_DIR = Path("_build") / "executed"
 TEMPLATES = Path(__file__).with_name("templates")
 TEMPLATE_NAME = "coursekit_reveal"
-EXPLORER_JS = Path(__file__).resolve().parent.parent / "views" / "explorer_web" / "explorer.js"
 #: Tag -> nbconvert's ``slideshow.slide_type`` (``show`` keeps a cell, code included, on its slide).
 SLIDE_TAGS = {"slide": "slide", "subslide": "subslide", "fragment": "fragment", "notes": "notes",
               "skip": "skip", "show": "-"}
@@ -228,7 +227,8 @@ def build_deck(root: Path, rel: str, out: Path, ctx: Context | None = None) -> D
                               exclude_output_prompt=True)
     body, _ = exporter.from_notebook_node(nb)
     if _EXPLORER_LOADER.search(body):   # the book imports ../_static/coursekit-explorer.js; inline it
-        module = EXPLORER_JS.read_text(encoding="utf-8") + (
+        from coursekit.views.explorer_web import bundle   # the module the book ships, as one text
+        module = bundle() + (
             '\nfor (const el of document.querySelectorAll("div.ck-explorer:not([data-ck-mounted])")) {\n'
             '  el.dataset.ckMounted = "1"; mountStatic(el);\n'
             '  el.querySelector(".ck-explorer-fallback")?.remove();\n}\n')

@@ -1,11 +1,12 @@
 """The root-locus explorer in both hosts: an anywidget live, a static embed in the book.
 
-One JavaScript module, ``views/explorer_web/explorer.js``
-(:mod:`coursekit.views.explorer_web`), draws the explorer and computes everything a
-move needs in the browser. It runs in two hosts:
+One JavaScript module, :func:`coursekit.views.explorer_web.bundle` (the entry
+``views/explorer_web/explorer.js`` with the modules it imports, as one ES module), draws
+the explorer and computes everything a move needs in the browser. It runs in two hosts:
 
 * **live** (JupyterLab, Notebook): :class:`RootLocusExplorer`, an
-  :class:`anywidget.AnyWidget` whose ``_esm`` is that module. Its synced traits are the
+  :class:`anywidget.AnyWidget` whose ``_esm`` is that module's text (anywidget loads one
+  module, from a blob URL, so the modules' relative imports could not resolve). Its synced traits are the
   explorer's state: the plant data (``plants``, from
   :func:`coursekit.views.explorer_web.plants_data`, the numbers come from coursekit and
   never from the JavaScript), the chosen ``plant_id``, the two zeros ``pd_zero`` and
@@ -20,7 +21,7 @@ move needs in the browser. It runs in two hosts:
   ``<script type="application/json">`` child, and a ``<script type="module">`` that
   imports ``mountStatic`` from the book's shipped copy of the module,
   ``../_static/coursekit-explorer.js`` (relative to a page in ``notebooks/``;
-  :mod:`coursekit.sphinx_offline` copies it there once per site).
+  :mod:`coursekit.sphinx_offline` writes the same bundle there once per site).
 
 :func:`explorer` picks the host: the widget when a live kernel runs
 (:func:`coursekit.views.live.live_kernel`, forced by the environment
@@ -47,9 +48,9 @@ from coursekit.views.live import live_kernel
 __all__ = ["ESM_PATH", "PARAMS", "STATIC_URL", "RootLocusExplorer", "StaticExplorer",
            "explorer", "explorer_html", "start_values"]
 
-#: The browser module (ES module) both hosts run.
+#: The entry of the browser module both hosts run (as :func:`~coursekit.views.explorer_web.bundle`).
 ESM_PATH = Path(explorer_web.EXPLORER_JS).resolve()
-#: Where a notebook page of the built book finds the shipped copy of :data:`ESM_PATH`.
+#: Where a notebook page of the built book finds the shipped copy of the bundle.
 STATIC_URL = "../_static/coursekit-explorer.js"
 
 #: The explorer's numeric state (the controls of one position).
@@ -79,7 +80,7 @@ class _Param(traitlets.Float):
 
 
 class RootLocusExplorer(anywidget.AnyWidget):
-    """The live explorer: :data:`ESM_PATH` as a widget, its state as synced traits.
+    """The live explorer: the bundle of :data:`ESM_PATH` as a widget, its state as synced traits.
 
     ``RootLocusExplorer(plant_id=None, **values)``: ``plant_id`` is one of the ``id``
     of :func:`coursekit.views.explorer_web.plants_data` (default: the first, the
@@ -88,7 +89,7 @@ class RootLocusExplorer(anywidget.AnyWidget):
     on another plant version).
     """
 
-    _esm = ESM_PATH
+    _esm = explorer_web.bundle()
 
     plants = traitlets.List(traitlets.Dict()).tag(sync=True)
     plant_id = traitlets.Unicode("").tag(sync=True)

@@ -1,9 +1,14 @@
 """The browser root-locus explorer: its plant data, built from coursekit, and its Python reference.
 
-One ES module, ``explorer.js`` beside this file (:data:`EXPLORER_JS`), runs the explorer
-in the reader's browser: in the static book without a kernel
+One ES module, :func:`bundle` (the entry ``explorer.js`` beside this file,
+:data:`EXPLORER_JS`, with the modules it imports: ``numerics.js``, ``loop.js``, ``views.js``,
+``ui.js``, written as one module by :mod:`coursekit.views.explorer_web.jsmodules`), runs the
+explorer in the reader's browser: in the static book without a kernel
 (``mountStatic(el)`` reads the JSON of :func:`static_state`) and in JupyterLab as an
-anywidget (its default export). It computes everything one move needs (the loop of
+anywidget (its default export). Every host loads that one text: the book's
+``_static/coursekit-explorer.js`` (:mod:`coursekit.sphinx_offline`), the widget's ``_esm``
+(:mod:`coursekit.views.explorer_widget`), the slide decks (:mod:`coursekit.slides`), the
+browser tests and the benchmark. It computes everything one move needs (the loop of
 cintra2021's PID ``C(s) = K (s + z_PD)(s + z_PI)/s`` around the plant, the root locus,
 the closed-loop poles, the angle deficiency at the design pole, the continuous and the
 zero-order-hold sampled step responses and their metrics) with the algorithms of
@@ -40,11 +45,12 @@ from coursekit import validators
 from coursekit.design import explorer
 from coursekit.numerics import siso_polynomials
 from coursekit.plants import LinearModel
+from coursekit.views.explorer_web import jsmodules
 
-__all__ = ["EXPLORER_JS", "PARAMS", "TRAITS", "check_param", "plant_by_id", "plant_data", "plants_data",
-           "reference", "sampled_loop", "static_state"]
+__all__ = ["EXPLORER_JS", "PARAMS", "TRAITS", "bundle", "check_param", "plant_by_id", "plant_data",
+           "plants_data", "reference", "sampled_loop", "static_state"]
 
-#: The ES module (no imports, no build step).
+#: The entry ES module; it imports the others of this folder (:func:`bundle` makes them one).
 EXPLORER_JS = Path(__file__).with_name("explorer.js")
 #: The controls of one position, in the order ``compute(plant, params)`` takes them.
 PARAMS = ("pd_zero", "pi_zero", "gain", "overshoot_pct", "settling_time", "sample_time")
@@ -52,6 +58,17 @@ PARAMS = ("pd_zero", "pi_zero", "gain", "overshoot_pct", "settling_time", "sampl
 TRAITS = PARAMS + ("message",)
 #: The sampled loop's slider spans a decade either side of the plant's sample time.
 SAMPLE_TIME_DECADE = 10.0
+
+
+def bundle() -> str:
+    """The explorer as the one ES module every host loads: :data:`EXPLORER_JS` and its imports.
+
+    :func:`coursekit.views.explorer_web.jsmodules.bundle` (the modules in dependency order,
+    their import lines removed, the entry's exports kept), after its checks: raises
+    :class:`ValueError` naming what is wrong (a duplicate top-level name, a name used but
+    not imported, an import of a name not exported).
+    """
+    return jsmodules.bundle(EXPLORER_JS)
 
 
 def _range(rng: explorer.SliderRange) -> dict[str, float]:
