@@ -58,7 +58,7 @@ def test_widget_starts_at_the_plant_defaults(plant_id):
         assert getattr(w, k) == pytest.approx(plant["defaults"][k], rel=1e-15), k
     state = _widget_state(w)
     assert state["plants"] == json.loads(json.dumps(PLANTS))
-    assert state["_esm"] == ew.ESM_PATH.read_text(encoding="utf-8")  # the module itself
+    assert state["_esm"] == explorer_web.bundle()  # the module itself, as one file
     kd = plant["defaults"]["gain"]
     a, b = plant["defaults"]["pd_zero"], plant["defaults"]["pi_zero"]
     assert w.pid_gains() == pytest.approx((kd * (a + b), kd * a * b, kd), rel=1e-12)
@@ -274,7 +274,7 @@ def _js_hits(source: str) -> list[tuple[str, list[str]]]:
 def test_no_published_number_is_typed_in_the_javascript():
     module = _parts(ew.explorer_html(IDS[0])).scripts[1][1]
     assert _js_hits(module) == []
-    assert _js_hits(ew.ESM_PATH.read_text(encoding="utf-8")) == []
+    assert _js_hits(explorer_web.bundle()) == []
     # the check can fail: a published number typed in a script is found
     published = PLANTS[0]["defaults"]["pd_zero"]
     assert _js_hits(f"const z = {published!r};")
@@ -283,7 +283,8 @@ def test_no_published_number_is_typed_in_the_javascript():
 def test_sphinx_offline_ships_the_module_once(tmp_path):
     target = sphinx_offline.copy_explorer(tmp_path / "_static")
     assert target == tmp_path / "_static" / "coursekit-explorer.js"
-    assert target.read_bytes() == ew.ESM_PATH.read_bytes() == sphinx_offline.EXPLORER_JS.read_bytes()
+    assert target.read_text(encoding="utf-8") == explorer_web.bundle() == ew.RootLocusExplorer._esm
+    assert ew.ESM_PATH == sphinx_offline.EXPLORER_JS == explorer_web.EXPLORER_JS.resolve()
     assert ew.STATIC_URL == "../_static/" + sphinx_offline.EXPLORER_STATIC
     with pytest.raises(RuntimeError, match="missing"):
         sphinx_offline.copy_explorer(tmp_path, tmp_path / "none.js")
