@@ -113,7 +113,7 @@ lock:
 	rm -rf .lockenv
 	$(PYTHON) -m venv .lockenv
 	.lockenv/bin/pip install --quiet --upgrade "pip>=24"
-	.lockenv/bin/pip install --quiet ".[book,test,lab,robot,instructor]"
+	.lockenv/bin/pip install --quiet ".[book,test,lab,instructor]"
 	{ echo "# Fully pinned environment for the course; regenerate with 'make lock'."; \
 	  echo "# Python $$(.lockenv/bin/python -c 'import platform; print(platform.python_version())')"; \
 	  .lockenv/bin/pip freeze --exclude coursekit | LC_ALL=C sort -f; } > requirements.lock

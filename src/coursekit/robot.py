@@ -1,7 +1,7 @@
 """The host tool for the robot's serial link: ``python -m coursekit robot PORT`` (issue 23, item 5).
 
 It talks protocol version 2 of :mod:`coursekit.views.firmware_pil.telemetry` through pyserial
-(``pip install pyserial``, the ``robot`` extra) to a real port (the robot's Bluetooth module or a
+(a dependency of the course package) to a real port (the robot's Bluetooth module or a
 USB-serial adapter on Serial1: ``/dev/rfcomm0``, ``/dev/ttyUSB0``, ``COM5``) or to the PIL robot:
 ``PORT`` = ``pil`` starts the course's recommended firmware image in simavr against the twin's body
 behind a pseudo-terminal (:class:`~coursekit.views.firmware_pil.serial_port.VirtualPort`) and
@@ -60,8 +60,8 @@ class Robot:
             try:
                 import serial
             except ImportError:
-                raise RobotError("the host tool needs pyserial: pip install pyserial "
-                                 "(or the course's extra: pip install 'coursekit[robot]')") from None
+                raise RobotError("the host tool needs pyserial, a dependency of the course package: "
+                                 "pip install pyserial") from None
             try:
                 self._serial = serial.Serial(str(port), baud, timeout=0.02)
             except (serial.SerialException, OSError) as exc:
