@@ -19,6 +19,7 @@ import pytest
 
 from coursekit.sim.twin import Hardware, Scenario
 from coursekit.sim.twin import run as twin_run
+from coursekit.sources import cintra2021
 from coursekit.studies import balancing as bl
 from coursekit.views import firmware_build as fb
 from coursekit.views import firmware_pil as pil
@@ -490,7 +491,7 @@ def test_a_firmware_without_the_still_check_engages_while_swung(design, work: Pa
 
 # ------------------------------------------------------------------------------ the gyro's calibration
 #: A student's chip: its x gyro reads 3 deg/s at rest (the datasheet allows up to 20).
-CHIP_OFFSET = round(3.0 * 131)
+CHIP_OFFSET = round(3.0 * cintra2021.APPENDIX_XI_GYRO_SCALE.value)
 NOISY = Hardware(microstep=bl.RECOMMENDED[1], noise=True, seed=4)
 HELD = Scenario(0.6, 20.0)
 

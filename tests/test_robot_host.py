@@ -20,6 +20,7 @@ from coursekit import robot as host
 from coursekit.__main__ import main as cli
 from coursekit.sim.twin import Hardware
 from coursekit.studies import balancing as bl
+from coursekit.studies.balancing_frequency import unstable_pole
 from coursekit.views import firmware_build as fb
 from coursekit.views import firmware_pil as pil
 from coursekit.views.firmware_pil import telemetry as tm
@@ -149,20 +150,6 @@ def test_the_decoder_takes_a_stream_in_pieces_and_skips_noise() -> None:
         tm.calibration_record(tm.Calibration((40000, 0, 0), 200))
 
 
-def _model_pole() -> float:
-    """The corrected plant's unstable pole, sqrt(a) of theta'' = a theta + b u (chapter 10's a)."""
-    import math
-
-    import sympy as sp
-
-    from coursekit.models import twip, twip_nonlinear, twip_statespace
-
-    f = twip_nonlinear.tilt_acceleration("corrected", "chassis")
-    th, w, u = sp.symbols("theta omega u", real=True)
-    a = sp.diff(f, th).subs({th: 0, w: 0, u: 0}).subs(twip.numeric_values(twip_statespace.corrected_params()))
-    return math.sqrt(float(a))
-
-
 def test_the_fall_test_through_the_host_tool_finds_the_plants_unstable_pole(image: Path, exe: Path) -> None:
     with VirtualPort(image, exe=exe, hardware=HARDWARE, eeprom=CALIBRATED, realtime=None) as robot_end:
         with host.Robot(robot_end.port, timeout=60) as robot:
@@ -175,10 +162,10 @@ def test_the_fall_test_through_the_host_tool_finds_the_plants_unstable_pole(imag
     assert all(r.sample.enable_level == (0, 0) for r in held)             # enabled: the rotors held
     assert all(r.sample.wheel_pulses(0) == r.sample.wheel_pulses(1) == 0 for r in held)
     fit = host.fit_fall(fall)
-    print(f"\nfall test: p = {fit.rate:.4f} 1/s from {fit.frames} frames, model {_model_pole():.4f}")
+    print(f"\nfall test: p = {fit.rate:.4f} 1/s from {fit.frames} frames, model {unstable_pole():.4f}")
     # the fit reads the firmware's estimate (its complementary filter, 0.01 degree steps) over some 15
     # frames, from a hold the host sends whenever it does: over hold times it spreads by under 1 %
-    assert fit.rate == pytest.approx(_model_pole(), rel=0.02) and fit.rms_deg < 0.05
+    assert fit.rate == pytest.approx(unstable_pole(), rel=0.02) and fit.rms_deg < 0.05
     with pytest.raises(ValueError, match="frames"):
         host.fit_fall(fall[:3])
     with pytest.raises(ValueError, match="low_deg"):

@@ -45,7 +45,7 @@ import numpy as np
 from coursekit import validators
 from coursekit.sources import cintra2021 as src
 
-__all__ = ["DATASHEET", "ImuModel", "ImuReading", "specific_force"]
+__all__ = ["DATASHEET", "ImuModel", "ImuReading", "int16", "specific_force"]
 
 _GYRO_FS, _ACCEL_FS, _ACCEL_LSB_PER_G, _DLPF_HZ = src.APPENDIX_XV_IMU_CONFIG.value
 _ACCEL_DEADZONE, _GYRO_DEADZONE = src.APPENDIX_XV_DEADZONES.value
@@ -85,7 +85,8 @@ def specific_force(theta: float, omega: float, theta_pp: float, x_pp: float, hei
     return -(ax * c - ay * s), ax * s + ay * c
 
 
-def _int16(value: float) -> int:
+def int16(value: float) -> int:
+    """``value`` as the chip's 16-bit word: rounded, then saturated."""
     q = int(round(value))
     return _INT16_MAX if q > _INT16_MAX else (-_INT16_MAX - 1 if q < -_INT16_MAX - 1 else q)
 
@@ -153,7 +154,7 @@ class ImuModel:
             ay += self.accel_sigma * n[0]
             az += self.accel_sigma * n[1]
             gx += self.gyro_sigma * n[2]
-        return ImuReading(_int16(ay), _int16(az), _int16(gx))
+        return ImuReading(int16(ay), int16(az), int16(gx))
 
     @property
     def full_scale(self) -> tuple[float, float]:

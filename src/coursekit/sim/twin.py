@@ -47,7 +47,7 @@ from coursekit.sim.firmware import Firmware, FirmwareOptions
 from coursekit.sim.imu import ImuModel, specific_force
 from coursekit.sources import cintra2021 as src
 
-__all__ = ["MICROSTEPS", "Hardware", "Push", "Scenario", "TwinRun", "corrected_params", "run"]
+__all__ = ["MICROSTEPS", "Hardware", "Push", "Scenario", "TwinRun", "corrected_params", "run", "run_arguments"]
 
 #: The A4988's modes (Table 7): full step and 1/2, 1/4, 1/8, 1/16.
 MICROSTEPS = tuple(p // int(src.EQ18_FULL_STEPS_PER_REV.value) for p in src.TABLE2_PULSES_PER_REV.value)
@@ -284,6 +284,19 @@ def _static_reading(imu: ImuModel, theta: float, g: float) -> None:
     imu.reset(fy, fz, 0.0)
 
 
+def run_arguments(scenario: Scenario, hardware: Hardware, options: FirmwareOptions, body: Body | None) -> Body:
+    """Check :func:`run`'s arguments (a bad one raises :class:`ValueError` naming it) and return the
+    body it runs (``body``, or the corrected parameters' by default)."""
+    if not isinstance(scenario, Scenario):
+        raise ValueError(f"scenario must be a Scenario, got {type(scenario).__name__}")
+    if not isinstance(hardware, Hardware):
+        raise ValueError(f"hardware must be a Hardware, got {type(hardware).__name__}")
+    if not isinstance(options, FirmwareOptions):
+        raise ValueError(f"options must be a FirmwareOptions, got {type(options).__name__}")
+    body = body or body_for(corrected_params())
+    return body
+
+
 def run(scenario: Scenario, hardware: Hardware = Hardware(), options: FirmwareOptions = FirmwareOptions(),
         body: Body | None = None, continue_after_fall: bool = False, law: Any = None) -> TwinRun:
     """Run ``scenario`` on the twin. See the module docstring for one tick.
@@ -294,13 +307,7 @@ def run(scenario: Scenario, hardware: Hardware = Hardware(), options: FirmwareOp
     after a fall (its stop at 40°) can be seen. ``law``: a balance law
     (:mod:`coursekit.sim.laws`) that replaces the listing's cascade.
     """
-    if not isinstance(scenario, Scenario):
-        raise ValueError(f"scenario must be a Scenario, got {type(scenario).__name__}")
-    if not isinstance(hardware, Hardware):
-        raise ValueError(f"hardware must be a Hardware, got {type(hardware).__name__}")
-    if not isinstance(options, FirmwareOptions):
-        raise ValueError(f"options must be a FirmwareOptions, got {type(options).__name__}")
-    body = body or body_for(corrected_params())
+    body = run_arguments(scenario, hardware, options, body)
     p = body.params
     T = hardware.loop_period
     n = int(round(scenario.duration / T))

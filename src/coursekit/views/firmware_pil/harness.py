@@ -103,14 +103,18 @@ class Sample:
         return self.pulses[motor][0][1] + self.pulses[motor][1][1]
 
 
-def symbol_range(elf: str | Path, name: str) -> tuple[int, int]:
-    """The byte addresses ``[start, end)`` of function ``name`` in ``elf`` (avr-nm's symbol table)."""
+def _symbols(elf: str | Path, *flags: str) -> list[list[str]]:
+    """avr-nm's symbol table of ``elf``, a list of fields per line."""
     nm = shutil.which("avr-nm")
     if nm is None:
         raise RuntimeError("avr-nm not found (Debian: binutils-avr, with gcc-avr)")
-    out = subprocess.run([nm, "-S", str(elf)], capture_output=True, text=True, check=True).stdout
-    for line in out.splitlines():
-        parts = line.split()
+    out = subprocess.run([nm, *flags, str(elf)], capture_output=True, text=True, check=True).stdout
+    return [line.split() for line in out.splitlines()]
+
+
+def symbol_range(elf: str | Path, name: str) -> tuple[int, int]:
+    """The byte addresses ``[start, end)`` of function ``name`` in ``elf`` (avr-nm's symbol table)."""
+    for parts in _symbols(elf, "-S"):
         if len(parts) == 4 and parts[3] == name and parts[2] in ("T", "t"):
             start, size = int(parts[0], 16), int(parts[1], 16)
             return start, start + size
@@ -119,12 +123,7 @@ def symbol_range(elf: str | Path, name: str) -> tuple[int, int]:
 
 def data_symbol(elf: str | Path, name: str) -> int:
     """The data-space address of variable ``name`` in ``elf`` (avr-nm's symbol table)."""
-    nm = shutil.which("avr-nm")
-    if nm is None:
-        raise RuntimeError("avr-nm not found (Debian: binutils-avr, with gcc-avr)")
-    out = subprocess.run([nm, str(elf)], capture_output=True, text=True, check=True).stdout
-    for line in out.splitlines():
-        parts = line.split()
+    for parts in _symbols(elf):
         if len(parts) == 3 and parts[2] == name and parts[1] in ("B", "b", "D", "d"):
             return int(parts[0], 16) - _DATA_OFFSET
     raise ValueError(f"name: no variable {name!r} in {elf}")

@@ -17,7 +17,7 @@ import numpy as np
 
 from coursekit import validators
 from coursekit.sim.body import Body, body_for
-from coursekit.sim.imu import ImuModel, specific_force
+from coursekit.sim.imu import ImuModel, int16, specific_force
 from coursekit.sim.twin import FALLEN, Hardware, corrected_params
 from coursekit.sources import cintra2021 as src
 from coursekit.views.firmware_pil.harness import CLOCK_HZ, Fault, Harness, Sample, data_symbol, symbol_range
@@ -54,10 +54,6 @@ class Row:
     period: float
 
 
-def _clip16(x: float) -> int:
-    return int(max(-32768, min(32767, round(x))))
-
-
 def full_scale_divisors(registers: bytes) -> tuple[int, int]:
     """How many times coarser than the firmware's constants the chip reports, from the full-scale
     fields the firmware wrote: ACCEL_CONFIG's AFS_SEL (±2 g: 1, ±4 g: 2, ...) and GYRO_CONFIG's
@@ -75,8 +71,8 @@ def _words(imu: ImuModel, heading_rate: float, divisors: tuple[int, int],
     ``gyro_offset`` (LSB at ±250 deg/s) is the chip's own zero-rate offset on the x gyro."""
     r = imu.read()
     acc, gyro = divisors
-    return (0, _clip16(r.ay / acc), _clip16(r.az / acc), TEMPERATURE_WORD, _clip16((r.gx + gyro_offset) / gyro), 0,
-            _clip16(heading_rate * imu.gyro_lsb / gyro))
+    return (0, int16(r.ay / acc), int16(r.az / acc), TEMPERATURE_WORD, int16((r.gx + gyro_offset) / gyro), 0,
+            int16(heading_rate * imu.gyro_lsb / gyro))
 
 
 class PilLoop:
@@ -124,16 +120,24 @@ class PilLoop:
         self._last_cycle = 0
 
     # ------------------------------------------------------------------ boot
+    def _take(self, cycle: int, dt: float) -> float | None:
+        """Where the hand holds the chassis at ``cycle`` (None: it does not touch it): the chassis is
+        set there, and its tilt acceleration over the last ``dt`` s is returned."""
+        held = self.hand(cycle / CLOCK_HZ) if self.hand is not None else None
+        if held is None:
+            return None
+        theta, omega = math.radians(held[0]), math.radians(held[1])
+        thpp = (omega - self.omega) / dt
+        self.theta, self.omega, self.fell = theta, omega, False
+        return thpp
+
     def _answer_held(self, s: Sample) -> None:
         """Answer a read during boot: the chassis held (by the hand, or still at the start)."""
-        held = self.hand(s.cycle / CLOCK_HZ) if self.hand is not None else None
-        if held is not None:
-            theta, omega = math.radians(held[0]), math.radians(held[1])
-            dt = max((s.cycle - self._last_cycle) / CLOCK_HZ, 1e-6)
-            thpp = (omega - self.omega) / dt if self._last_cycle else 0.0
-            self.theta, self.omega = theta, omega
-            fy, fz = specific_force(theta, omega, thpp, 0.0, self.imu.height, self.body.params.g)
-            self.imu.advance(fy, fz, omega)
+        thpp = self._take(s.cycle, max((s.cycle - self._last_cycle) / CLOCK_HZ, 1e-6))
+        if thpp is not None:
+            thpp = thpp if self._last_cycle else 0.0
+            fy, fz = specific_force(self.theta, self.omega, thpp, 0.0, self.imu.height, self.body.params.g)
+            self.imu.advance(fy, fz, self.omega)
         self._last_cycle = s.cycle
         self._divisors = full_scale_divisors(self.harness.registers())
         self.harness.set_imu(_words(self.imu, 0.0, self._divisors, self.gyro_offset))
@@ -169,11 +173,10 @@ class PilLoop:
         new = np.array([s.wheel_pulses(0), s.wheel_pulses(1)], dtype=float) * self.rpp / dt
         pitch_rate_old, pitch_rate_new = self.rates.mean(), new.mean()
         u = (pitch_rate_new - pitch_rate_old) / dt
-        held = self.hand(s.cycle / CLOCK_HZ) if self.hand is not None else None
-        if held is not None:                                  # the hand sets the chassis's tilt
-            theta, omega = math.radians(held[0]), math.radians(held[1])
-            thpp = (omega - self.omega) / dt
-            self.theta, self.omega, self.fell = theta, omega, False
+        taken = self._take(s.cycle, dt)                       # the hand sets the chassis's tilt
+        held = taken is not None
+        if held:
+            thpp = taken
         elif self.fell:                                       # on the floor: it stays there
             thpp = 0.0
         else:
@@ -186,7 +189,7 @@ class PilLoop:
         x_pp = p.R * (u + thpp)
         fy, fz = specific_force(self.theta, self.omega, thpp, x_pp, self.imu.height, p.g)
         self.imu.advance(fy, fz, self.omega)
-        if held is None and (abs(self.theta) > math.radians(FALLEN) or not math.isfinite(self.theta)):
+        if not held and (abs(self.theta) > math.radians(FALLEN) or not math.isfinite(self.theta)):
             self.fell = True
             self.theta, self.omega = math.copysign(math.radians(FALLEN), self.theta), 0.0
         words = _words(self.imu, heading_rate, self._divisors, self.gyro_offset)
@@ -194,7 +197,7 @@ class PilLoop:
             self.harness.set_imu(words)
         deg = 180.0 / math.pi
         return Row(s, t, self.theta * deg, self.omega * deg, self.heading * deg, p.R * (self.phi + self.theta),
-                   (float(self.wheel[0]), float(self.wheel[1])), held is not None, words, dt * CLOCK_HZ)
+                   (float(self.wheel[0]), float(self.wheel[1])), held, words, dt * CLOCK_HZ)
 
     # ------------------------------------------------------------------ Serial1 and the rest
     def send(self, data: bytes) -> None:

@@ -32,11 +32,11 @@ from typing import Any
 
 import numpy as np
 
-from coursekit.sim.body import Body, body_for
+from coursekit.sim.body import Body
 from coursekit.sim.firmware import FirmwareOptions
 from coursekit.sim.imu import DATASHEET, ImuModel
 from coursekit.sim.laws import CascadeLaw, PIDLaw, StateFeedbackLaw, Units
-from coursekit.sim.twin import FALLEN, Hardware, Scenario, TwinRun, corrected_params
+from coursekit.sim.twin import FALLEN, Hardware, Scenario, TwinRun, run_arguments
 from coursekit.sources import cintra2021 as src
 
 __all__ = ["LAW_TYPES", "OUTPUT_KEYS", "TWIN_JS", "config", "constants", "events", "law_config",
@@ -141,13 +141,7 @@ def config(scenario: Scenario, hardware: Hardware = Hardware(), options: Firmwar
     The same arguments as :func:`~coursekit.sim.twin.run` (validated the same way: a bad one
     raises :class:`ValueError` naming it). Plain JSON: numbers, booleans, lists, ``None``.
     """
-    if not isinstance(scenario, Scenario):
-        raise ValueError(f"scenario must be a Scenario, got {type(scenario).__name__}")
-    if not isinstance(hardware, Hardware):
-        raise ValueError(f"hardware must be a Hardware, got {type(hardware).__name__}")
-    if not isinstance(options, FirmwareOptions):
-        raise ValueError(f"options must be a FirmwareOptions, got {type(options).__name__}")
-    body = body or body_for(corrected_params())
+    body = run_arguments(scenario, hardware, options, body)
     n = int(round(scenario.duration / hardware.loop_period))
     push = scenario.push
     return {

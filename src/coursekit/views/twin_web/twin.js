@@ -48,7 +48,7 @@ export function roundHalfEven(x) {
   return r;
 }
 
-/** coursekit.sim.imu._int16: round, then saturate at the 16-bit range. */
+/** coursekit.sim.imu.int16: round, then saturate at the 16-bit range. */
 function int16(v) {
   if (Number.isNaN(v)) throw new Error("twin: the IMU's reading is not a number (the run diverged)");
   const q = roundHalfEven(v);
