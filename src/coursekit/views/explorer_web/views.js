@@ -19,7 +19,7 @@ export const COLORS = { branch: ["#1f77b4", "#2ca02c", "#9467bd", "#8c564b", "#1
   pole: "#d62728", cl: "#ff7f0e", pd: "#c2185b", pi: "#00796b", region: "rgba(46,160,67,0.13)",
   step: "#1f77b4", sampled: "#e65100", grid: "#e4e4e4", axis: "#8a8a8a", text: "#333" };
 
-function niceStep(span, n) {
+export function niceStep(span, n) {
   const raw = span / Math.max(1, n);
   const mag = Math.pow(10, Math.floor(Math.log10(raw)));
   for (const m of [1, 2, 2.5, 5, 10]) if (m * mag >= raw) return m * mag;
@@ -33,9 +33,9 @@ export function ticks(lo, hi, n) {
   return out;
 }
 
-function tickLabel(v) { return Math.abs(v) >= 1e4 || (Math.abs(v) < 1e-3 && v !== 0) ? v.toExponential(0) : Number(v.toPrecision(4)).toString(); }
+export function tickLabel(v) { return Math.abs(v) >= 1e4 || (Math.abs(v) < 1e-3 && v !== 0) ? v.toExponential(0) : Number(v.toPrecision(4)).toString(); }
 
-function setupCanvas(canvas) {
+export function setupCanvas(canvas) {
   const dpr = window.devicePixelRatio || 1;
   const w = Math.max(1, canvas.clientWidth), ht = Math.max(1, canvas.clientHeight);
   if (canvas.width !== Math.round(w * dpr) || canvas.height !== Math.round(ht * dpr)) {
@@ -47,7 +47,7 @@ function setupCanvas(canvas) {
   return [ctx, w, ht];
 }
 
-function frame(ctx, w, ht, view, xTitle, yTitle) {
+export function frame(ctx, w, ht, view, xTitle, yTitle) {
   // axes box, grid and tick labels; returns the data -> pixel maps
   ctx.font = "11px system-ui,sans-serif";
   const yt = ticks(view.y0, view.y1, Math.max(2, Math.floor((ht - 40) / 40)));
@@ -76,7 +76,7 @@ function frame(ctx, w, ht, view, xTitle, yTitle) {
   return { X, Y, L, R, T, B };
 }
 
-function clip(v) { return Math.max(-1e5, Math.min(1e5, v)); }
+export function clip(v) { return Math.max(-1e5, Math.min(1e5, v)); }
 
 const STACK_PX = 5;  // markers closer than this (px) are drawn as one stack of nested rings
 // where a PID label may go, tried in turn: (dx, dy) in label half-widths and rows from the handle
@@ -88,7 +88,7 @@ function markerRadius(kind, size) { // half the side of the square the marker co
   return size + 1;
 }
 
-function marker(ctx, kind, x, y, color, size = 5, ring = false) {
+export function marker(ctx, kind, x, y, color, size = 5, ring = false) {
   ctx.strokeStyle = color; ctx.fillStyle = color; ctx.lineWidth = 2;
   ctx.beginPath();
   if (ring && kind !== "x") { // a marker under others: its outline only, larger
