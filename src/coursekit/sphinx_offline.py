@@ -16,7 +16,9 @@ one ES module, :func:`coursekit.views.explorer_web.bundle` (the entry
 page embeds it as a ``<div class="ck-explorer">`` whose inline module script imports
 ``../_static/coursekit-explorer.js``. This extension writes the bundle there at the
 end of the build, once per site (however many explorers there are), and checks at the
-start that it builds. It has no dependencies, so nothing else is shipped for it.
+start that it builds. It has no dependencies, so nothing else is shipped for it. The
+other browser modules are written the same way, one file each (:data:`BUNDLES`): chapter
+7's twin explorer (:mod:`coursekit.views.twin_web_widget`) as ``_static/coursekit-twin.js``.
 
 **Font Awesome.** pydata-sphinx-theme puts ``_static/scripts/fontawesome.js``
 (1.5 MB, icons as SVG) on every page; its stylesheet already draws the same icons
@@ -77,6 +79,15 @@ def copy_mathjax(dest: Path) -> Path:
 #: The explorer's entry module in the package, and where the built site serves its bundle.
 EXPLORER_JS = Path(__file__).resolve().parent / "views" / "explorer_web" / "explorer.js"
 EXPLORER_STATIC = "coursekit-explorer.js"
+#: Chapter 7's twin explorer (:mod:`coursekit.views.twin_web_widget`): its entry module and file.
+TWIN_JS = Path(__file__).resolve().parent / "views" / "twin_web" / "twin_explorer.js"
+TWIN_STATIC = "coursekit-twin.js"
+#: Every browser module the built site serves from ``_static/``: (file name, entry module). Each is
+#: written once per site as the bundle of its entry, and checked to bundle at the start of a build.
+BUNDLES: tuple[tuple[str, Path], ...] = (
+    (EXPLORER_STATIC, EXPLORER_JS),
+    (TWIN_STATIC, TWIN_JS),
+)
 
 
 def _explorer_bundle(source: Path) -> str:
@@ -91,13 +102,23 @@ def _explorer_bundle(source: Path) -> str:
         raise RuntimeError(str(exc)) from exc
 
 
-def copy_explorer(static_dir: Path, source: Path = EXPLORER_JS) -> Path:
-    """Write the explorer's module (the bundle of the entry ``source``) into ``static_dir`` as :data:`EXPLORER_STATIC`."""
+def copy_bundle(static_dir: Path, name: str, source: Path) -> Path:
+    """Write the bundle of the entry module ``source`` into ``static_dir`` as ``name``."""
     text = _explorer_bundle(source)
     static_dir.mkdir(parents=True, exist_ok=True)
-    target = static_dir / EXPLORER_STATIC
+    target = static_dir / name
     target.write_text(text, encoding="utf-8")
     return target
+
+
+def copy_explorer(static_dir: Path, source: Path = EXPLORER_JS) -> Path:
+    """Write the explorer's module (the bundle of the entry ``source``) into ``static_dir`` as :data:`EXPLORER_STATIC`."""
+    return copy_bundle(static_dir, EXPLORER_STATIC, source)
+
+
+def copy_bundles(static_dir: Path, bundles: tuple[tuple[str, Path], ...] = BUNDLES) -> list[Path]:
+    """Write every module of ``bundles`` (:data:`BUNDLES`) into ``static_dir``; the paths written."""
+    return [copy_bundle(static_dir, name, source) for name, source in bundles]
 
 
 #: The templates this extension adds to Sphinx's template path (see the module docstring).
@@ -111,7 +132,8 @@ def _config_inited(app: Any, config: Any) -> None:
                            "coursekit_fontawesome_js": bool(config.coursekit_fontawesome_js)}
     mathjax_path_check = mathjax_es5_dir()  # fail at start, not at the end of a long build
     del mathjax_path_check
-    _explorer_bundle(EXPLORER_JS)  # missing or not bundling: fail at start too
+    for _name, source in BUNDLES:  # missing or not bundling: fail at start too
+        _explorer_bundle(source)
 
 
 def _build_finished(app: Any, exception: BaseException | None) -> None:
@@ -119,7 +141,7 @@ def _build_finished(app: Any, exception: BaseException | None) -> None:
         return
     static = Path(app.outdir) / "_static"
     copy_mathjax(static / "mathjax")
-    copy_explorer(static)
+    copy_bundles(static)
 
 
 def _dedupe_scripts(app: Any, pagename: str, templatename: str, context: dict[str, Any],

@@ -39,8 +39,8 @@ from coursekit.sim.laws import CascadeLaw, PIDLaw, StateFeedbackLaw, Units
 from coursekit.sim.twin import FALLEN, Hardware, Scenario, TwinRun, run_arguments
 from coursekit.sources import cintra2021 as src
 
-__all__ = ["LAW_TYPES", "OUTPUT_KEYS", "TWIN_JS", "config", "constants", "events", "law_config",
-           "reference", "source"]
+__all__ = ["LAW_TYPES", "OUTPUT_KEYS", "TWIN_EXPLORER_JS", "TWIN_JS", "bundle", "config", "constants", "events",
+           "law_config", "reference", "source", "static_state"]
 
 #: The ES module (no imports, no build step): ``run(config)``, ``checkConfig(config)``.
 TWIN_JS = Path(__file__).with_name("twin.js")
@@ -50,6 +50,29 @@ LAW_TYPES = ("pid", "cascade", "state-feedback")
 OUTPUT_KEYS = ("t", "tilt", "rate", "estimate", "target", "command", "motor_speed", "step_rate", "wheel_rate",
                "x", "balancing", "accel", "push_force", "tilt_acc", "imu_raw", "steps", "fell", "engage_time",
                "stop_time", "n")
+
+
+#: Chapter 7's explorer, the entry module: it imports ``twin.js``, ``twin_state.js``, ``twin_views.js``
+#: and ``twin_ui.js`` beside it (:func:`bundle` makes them one module; the state is
+#: :mod:`coursekit.views.twin_web.state`).
+TWIN_EXPLORER_JS = Path(__file__).with_name("twin_explorer.js")
+
+
+def bundle() -> str:
+    """The twin explorer as the one ES module every host loads (the book's ``_static/coursekit-twin.js``,
+    the widget's ``_esm``, the tests): :data:`TWIN_EXPLORER_JS` and its imports, by
+    :func:`coursekit.views.explorer_web.jsmodules.bundle` (which refuses to build, with a
+    :class:`ValueError`, when the modules break its rules)."""
+    from coursekit.views.explorer_web import jsmodules
+
+    return jsmodules.bundle(TWIN_EXPLORER_JS)
+
+
+def static_state(**values: Any) -> dict[str, Any]:
+    """The JSON the twin explorer's page starts from: :func:`coursekit.views.twin_web.state.static_state`."""
+    from coursekit.views.twin_web import state
+
+    return state.static_state(**values)
 
 
 def source() -> str:
