@@ -49,6 +49,7 @@ const FQ_AXIS_RTOL = 1e-9;      // a root with |Re| <= this * |root| is on the i
 const FQ_REAL_RTOL = 1e-9;      // a root x of a crossing polynomial with |Im x| <= this * |x| is real
 const FQ_ROUNDING = 1e-10;      // |num(jw)| or |den(jw)| below this share of its terms' sizes is zero
 const FQ_STEP_RAD = Math.PI / 6; // the largest angle step of 1 + L accepted without refinement
+const FQ_DRAW_CHORD = 0.03;    // the drawn curve's chords: at most this share of |L| (see fqNeedsSplit)
 const FQ_MAX_DEPTH = 48;
 const FQ_MAX_NODES = 40000;
 
@@ -271,9 +272,13 @@ function fqMid(loop, a, b) {
   return fqNode(loop, "axis", t, 0, 0);
 }
 
-function fqNeedsSplit(a, b, d) {
+function fqNeedsSplit(a, b, d, lsc) {
+  // for the count: the angle step of 1 + L, or a jump; for the drawing: a chord of L longer than
+  // FQ_DRAW_CHORD of its size (lsc: the curve's size, capped, so that small curves are smooth too)
   const ma = Math.hypot(a.f[0], a.f[1]), mb = Math.hypot(b.f[0], b.f[1]);
-  return Math.abs(d) > FQ_STEP_RAD || Math.hypot(a.f[0] - b.f[0], a.f[1] - b.f[1]) > 0.5 * Math.min(ma, mb);
+  const chord = Math.hypot(a.f[0] - b.f[0], a.f[1] - b.f[1]);
+  if (Math.abs(d) > FQ_STEP_RAD || chord > 0.5 * Math.min(ma, mb)) return true;
+  return chord > FQ_DRAW_CHORD * (0.1 * lsc + Math.min(Math.hypot(a.L[0], a.L[1]), Math.hypot(b.L[0], b.L[1])));
 }
 
 export function nyquistCount(num, den, opts = {}) {
@@ -365,7 +370,9 @@ export function nyquistCount(num, den, opts = {}) {
   const Linf = d.length === n.length ? [n[0] / d[0], 0] : [0, 0];
   last.push({ kind: "inf", t: Infinity, s: [0, Infinity], L: Linf, f: [1 + Linf[0], Linf[1]] });
   pieces.push(last);
-  // walk the pieces: refine where 1 + L turns or jumps, sum the angle
+  // walk the pieces: refine where 1 + L turns or jumps (or the drawing needs it), sum the angle
+  const sizes = pieces.flat().map((q) => Math.hypot(q.L[0], q.L[1])).filter(Number.isFinite);
+  const lsc = Math.min(Math.max(...sizes, 1e-300), 10);
   let total = 0, count = 0;
   const nodes = [];
   for (const piece of pieces) {
@@ -376,7 +383,7 @@ export function nyquistCount(num, den, opts = {}) {
       while (stack.length) {
         const [a, b, depth] = stack.pop();
         const dth = fqStep(a, b);
-        if (b.kind !== "inf" && depth < FQ_MAX_DEPTH && count < FQ_MAX_NODES && fqNeedsSplit(a, b, dth)) {
+        if (b.kind !== "inf" && depth < FQ_MAX_DEPTH && count < FQ_MAX_NODES && fqNeedsSplit(a, b, dth, lsc)) {
           const m = fqMid(loop, a, b);
           count++;
           stack.push([m, b, depth + 1], [a, m, depth + 1]);   // a..m first
