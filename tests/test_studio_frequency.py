@@ -44,8 +44,7 @@ PAGE = """<!doctype html><html lang="en"><head><meta charset="utf-8"><link rel="
 #: Mutants of frequency.js that the comparison must catch: (name, text replaced, replacement).
 MUTANTS = [
     ("no_lower", "if (c.gain_margin < 1 && c.gain_margin > gmLo) { gmLo = c.gain_margin; wLo = c.w; }", ""),
-    ("detour_left", "const s = kind === \"axis\" ? [0, t] : [r * Math.cos(t), c + r * Math.sin(t)];",
-     "const s = kind === \"axis\" ? [0, t] : [-r * Math.cos(t), c + r * Math.sin(t)];"),
+    ("detour_left", "const sr = kind === \"axis\" ? 0 : r * Math.cos(t)", "const sr = kind === \"axis\" ? 0 : -r * Math.cos(t)"),
 ]
 
 

@@ -248,21 +248,19 @@ export function loopMargins(num, den) {
 
 // ------------------------------------------------------------------ the Nyquist count
 
-function fqEval(loop, s) { // L(s) for s = [re, im]
-  const [nr, ni] = polyvalC(loop.num, s[0], s[1]), [dr, di] = polyvalC(loop.den, s[0], s[1]);
-  const d2 = dr * dr + di * di;
-  return [(nr * dr + ni * di) / d2, (ni * dr - nr * di) / d2];
-}
-
 function fqNode(loop, kind, t, c, r) {
-  // a contour point: kind "axis" (s = jt) or "arc" (s = j c + r e^{jt}); f = 1 + L(s)
-  const s = kind === "axis" ? [0, t] : [r * Math.cos(t), c + r * Math.sin(t)];
-  const L = fqEval(loop, s);
-  return { kind, t, c, r, s, L, f: [1 + L[0], L[1]] };
+  // a contour point: kind "axis" (s = jt) or "arc" (s = j c + r e^{jt}); L(s) = lr + j li, by
+  // Horner's rule on scalars (one object a point: the count evaluates hundreds of them per update)
+  const sr = kind === "axis" ? 0 : r * Math.cos(t), si = kind === "axis" ? t : c + r * Math.sin(t);
+  let nr = 0, ni = 0, dr = 0, di = 0;
+  for (const q of loop.num) { const x = nr * sr - ni * si + q; ni = nr * si + ni * sr; nr = x; }
+  for (const q of loop.den) { const x = dr * sr - di * si + q; di = dr * si + di * sr; dr = x; }
+  const d2 = dr * dr + di * di;
+  return { kind, t, c, r, w: si, lr: (nr * dr + ni * di) / d2, li: (ni * dr - nr * di) / d2 };
 }
 
-function fqStep(a, b) { // principal angle from a.f to b.f
-  const [ar, ai] = a.f, [br, bi] = b.f;
+function fqStep(a, b) { // principal angle from 1 + L(a) to 1 + L(b)
+  const ar = 1 + a.lr, ai = a.li, br = 1 + b.lr, bi = b.li;
   return Math.atan2(ar * bi - ai * br, ar * br + ai * bi);
 }
 
@@ -275,16 +273,16 @@ function fqMid(loop, a, b) {
 function fqNeedsSplit(a, b, d, lsc) {
   // for the count: the angle step of 1 + L, or a jump; for the drawing: a chord of L longer than
   // FQ_DRAW_CHORD of its size (lsc: the curve's size, capped, so that small curves are smooth too)
-  const ma = Math.hypot(a.f[0], a.f[1]), mb = Math.hypot(b.f[0], b.f[1]);
-  const chord = Math.hypot(a.f[0] - b.f[0], a.f[1] - b.f[1]);
-  if (Math.abs(d) > FQ_STEP_RAD || chord > 0.5 * Math.min(ma, mb)) return true;
-  return chord > FQ_DRAW_CHORD * (0.1 * lsc + Math.min(Math.hypot(a.L[0], a.L[1]), Math.hypot(b.L[0], b.L[1])));
+  if (Math.abs(d) > FQ_STEP_RAD) return true;
+  const chord = Math.hypot(a.lr - b.lr, a.li - b.li);
+  if (chord > 0.5 * Math.min(Math.hypot(1 + a.lr, a.li), Math.hypot(1 + b.lr, b.li))) return true;
+  return chord > FQ_DRAW_CHORD * (0.1 * lsc + Math.min(Math.hypot(a.lr, a.li), Math.hypot(b.lr, b.li)));
 }
 
 export function nyquistCount(num, den, opts = {}) {
   if (opts === null || typeof opts !== "object") throw new Error("opts must be an object");
   const loop = fqWithPoles(fqLoop(num, den));
-  const nGrid = opts.n === undefined ? 400 : opts.n;
+  const nGrid = opts.n === undefined ? 200 : opts.n;
   if (!Number.isInteger(nGrid) || nGrid < 10) throw new Error(`opts.n must be an integer >= 10, got ${opts.n}`);
   const clipR = opts.clip === undefined ? 1e6 : opts.clip;
   if (typeof clipR !== "number" || !(clipR > 0)) throw new Error(`opts.clip must be a positive number, got ${opts.clip}`);
@@ -368,10 +366,10 @@ export function nyquistCount(num, den, opts = {}) {
   }
   const last = axisPiece(axisFrom, Infinity);
   const Linf = d.length === n.length ? [n[0] / d[0], 0] : [0, 0];
-  last.push({ kind: "inf", t: Infinity, s: [0, Infinity], L: Linf, f: [1 + Linf[0], Linf[1]] });
+  last.push({ kind: "inf", t: Infinity, c: 0, r: 0, w: Infinity, lr: Linf[0], li: Linf[1] });
   pieces.push(last);
   // walk the pieces: refine where 1 + L turns or jumps (or the drawing needs it), sum the angle
-  const sizes = pieces.flat().map((q) => Math.hypot(q.L[0], q.L[1])).filter(Number.isFinite);
+  const sizes = pieces.flat().map((q) => Math.hypot(q.lr, q.li)).filter(Number.isFinite);
   const lsc = Math.min(Math.max(...sizes, 1e-300), 10);
   let total = 0, count = 0;
   const nodes = [];
@@ -379,14 +377,14 @@ export function nyquistCount(num, den, opts = {}) {
     if (nodes.length) nodes.pop();           // the joint is the same point
     nodes.push(piece[0]);
     for (let i = 1; i < piece.length; i++) {
-      const stack = [[piece[i - 1], piece[i], 0]];
+      const stack = [piece[i - 1], piece[i], 0];   // flat triples (a, b, depth)
       while (stack.length) {
-        const [a, b, depth] = stack.pop();
+        const depth = stack.pop(), b = stack.pop(), a = stack.pop();
         const dth = fqStep(a, b);
         if (b.kind !== "inf" && depth < FQ_MAX_DEPTH && count < FQ_MAX_NODES && fqNeedsSplit(a, b, dth, lsc)) {
           const m = fqMid(loop, a, b);
           count++;
-          stack.push([m, b, depth + 1], [a, m, depth + 1]);   // a..m first
+          stack.push(m, b, depth + 1, a, m, depth + 1);   // a..m first
           continue;
         }
         total += dth;
@@ -396,16 +394,16 @@ export function nyquistCount(num, den, opts = {}) {
   }
   const nReal = -total / Math.PI;
   const N = through ? NaN : Math.round(nReal) + 0;   // + 0: no -0
-  const clipPt = (L) => {
-    const r = Math.hypot(L[0], L[1]);
-    return r > clipR ? [L[0] * clipR / r, L[1] * clipR / r] : [L[0], L[1]];
+  const clipPt = (q) => {
+    const r = Math.hypot(q.lr, q.li);
+    return r > clipR ? [q.lr * clipR / r, q.li * clipR / r] : [q.lr, q.li];
   };
-  const upperCurve = nodes.map((q) => clipPt(q.L));
+  const upperCurve = nodes.map(clipPt);
   const upperDetour = nodes.map((q) => q.kind === "arc");
   const curve = [...upperCurve.slice().reverse().map(([x, y]) => [x, -y]), ...upperCurve];
   const detour = [...upperDetour.slice().reverse(), ...upperDetour];
   return {
-    curve, upper: upperCurve.length, detour, w: nodes.map((q) => q.s[1]),
+    curve, upper: upperCurve.length, detour, w: nodes.map((q) => q.w),
     P, N, Z: through ? NaN : N + P, closed_loop_rhp: closedRhp, winding: nReal,
     imaginary_poles: axisPoles.map((p) => [p[0], p[1]]), radius, through_minus_one: through,
     minus_one_at: [...clAxis.filter((z) => z[1] >= 0).map((z) => z[1]), ...(atInfinity ? [Infinity] : [])],
