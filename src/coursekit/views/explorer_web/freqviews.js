@@ -183,7 +183,11 @@ export function drawBodePanel(canvas, bode, margins, req, view) {
     for (const r of [mag, phase]) {
       ctx.strokeStyle = COLORS.grid; ctx.beginPath(); ctx.moveTo(X(10 ** k), r.y0); ctx.lineTo(X(10 ** k), r.y1); ctx.stroke();
     }
-    if ((k - decades[0]) % every === 0) { ctx.textAlign = "center"; ctx.textBaseline = "top"; ctx.fillText(tickLabel(10 ** k), X(10 ** k), phase.y1 + 3); }
+    if ((k - decades[0]) % every === 0) { // kept on the canvas at its edges
+      const t = tickLabel(10 ** k), half = ctx.measureText(t).width / 2;
+      ctx.textAlign = "center"; ctx.textBaseline = "top";
+      ctx.fillText(t, Math.min(Math.max(X(10 ** k), half + 1), w - half - 1), phase.y1 + 3);
+    }
   }
   if (decades.length <= 4) { // minor lines
     ctx.strokeStyle = "#f1f1f1";
