@@ -285,14 +285,14 @@ chapters:
            estimator, hidden-pole, lqr, observability, relative-degree,
            linearization, magnitude-condition, pid, poles-stability, root-locus, sample-time,
            second-order-system, state-space, steady-state-error, step-metrics,
-           transfer-function, z-plane, zero-order-hold]
+           transfer-function, tustin, z-plane, zero-order-hold]
   notebooks/11_propeller_model:
     teaches: []
     uses: [closed-loop, laplace, linearization, pid, pole-placement, poles-stability,
            sample-time, second-order-system, state-space, step-metrics, transfer-function]
   notebooks/12_propeller_tuning:
     teaches: [ziegler-nichols, lead-lag]
-    uses: [bode, closed-loop, controllability, crossover, gain-margin, pid, pole-placement, poles-stability, root-locus,
+    uses: [bode, closed-loop, controllability, crossover, gain-margin, nyquist-plot, pid, pole-placement, poles-stability, root-locus,
            sample-time, second-order-system, steady-state-error, step-metrics, z-plane]
 
 # chapter: the concepts it uses before any chapter teaches them (the reordering's backlog;

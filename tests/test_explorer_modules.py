@@ -70,7 +70,10 @@ def _write(folder: Path, files: dict[str, str]) -> Path:
 def test_the_modules_are_found_in_dependency_order() -> None:
     mods = jsmodules.modules(ew.EXPLORER_JS)
     assert [m.name for m in mods] == ORDER
-    assert sorted(p.name for p in FOLDER.glob("*.js")) == sorted(ORDER), "every module is reached from the entry"
+    studio_mods = [m.name for m in jsmodules.modules(FOLDER / "studio.js")]
+    assert sorted(p.name for p in FOLDER.glob("*.js")) == sorted(set(ORDER) | set(studio_mods)), \
+        "every module is reached from an entry (the explorer's or the design studio's)"
+    assert jsmodules.problems(FOLDER / "studio.js") == []
     for i, m in enumerate(mods):
         before = {x.name for x in mods[:i]}
         assert {target for _, target in m.imports} <= before, m.name

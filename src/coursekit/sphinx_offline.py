@@ -18,7 +18,8 @@ page embeds it as a ``<div class="ck-explorer">`` whose inline module script imp
 end of the build, once per site (however many explorers there are), and checks at the
 start that it builds. It has no dependencies, so nothing else is shipped for it. The
 other browser modules are written the same way, one file each (:data:`BUNDLES`): chapter
-7's twin explorer (:mod:`coursekit.views.twin_web_widget`) as ``_static/coursekit-twin.js``.
+7's twin explorer (:mod:`coursekit.views.twin_web_widget`) as ``_static/coursekit-twin.js``, and the
+design studio (:mod:`coursekit.views.studio_widget`) as ``_static/coursekit-studio.js``.
 
 **Font Awesome.** pydata-sphinx-theme puts ``_static/scripts/fontawesome.js``
 (1.5 MB, icons as SVG) on every page; its stylesheet already draws the same icons
@@ -82,11 +83,15 @@ EXPLORER_STATIC = "coursekit-explorer.js"
 #: Chapter 7's twin explorer (:mod:`coursekit.views.twin_web_widget`): its entry module and file.
 TWIN_JS = Path(__file__).resolve().parent / "views" / "twin_web" / "twin_explorer.js"
 TWIN_STATIC = "coursekit-twin.js"
+#: The design studio (:mod:`coursekit.views.studio_widget`, chapters 10 and 12): its entry module and file.
+STUDIO_JS = Path(__file__).resolve().parent / "views" / "explorer_web" / "studio.js"
+STUDIO_STATIC = "coursekit-studio.js"
 #: Every browser module the built site serves from ``_static/``: (file name, entry module). Each is
 #: written once per site as the bundle of its entry, and checked to bundle at the start of a build.
 BUNDLES: tuple[tuple[str, Path], ...] = (
     (EXPLORER_STATIC, EXPLORER_JS),
     (TWIN_STATIC, TWIN_JS),
+    (STUDIO_STATIC, STUDIO_JS),
 )
 
 

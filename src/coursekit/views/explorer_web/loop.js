@@ -331,7 +331,7 @@ export function compute(plant, params) {
 
 // ------------------------------------------------------------------ the overshoot, in words
 
-const FINAL_NEAR_ZERO = 0.05; // a final value below 5 % of the unit reference: "returns to 0"
+export const FINAL_NEAR_ZERO = 0.05; // coursekit.design.explorer.FINAL_NEAR_ZERO: a final value below 5 % of the unit reference: "returns to 0"
 
 /**
  * The overshoot as the status line says it, for a compute() result. The overshoot is measured
