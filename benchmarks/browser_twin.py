@@ -17,6 +17,13 @@ Printed per design: the JS median (ms), its ratio to real time (simulated second
 of computation; the aim is >= 100x), the Python median and the ratio Python / JS; and whether the
 two runs agree (the same IMU readings and tilt to 1e-9 deg, as ``tests/test_twin_web.py`` checks).
 The last line is the smallest ratio to real time against the aim.
+
+**Chapter 7's explorer** (:mod:`coursekit.views.twin_web_widget`, the static embed on a page of its
+own): ``EXPLORER_CHANGES`` typed changes of the stability ``Kp`` (the page's default state: the
+listing in 1/4 step, a 5 s release), each followed until the page has rerun and redrawn; printed:
+the median and 95th percentile of the page's own update time (the state checked, the config built,
+``twin.js``'s run, the verdict and the three canvases drawn), and the ratio of the median
+:func:`coursekit.views.twin_web.state.state_run` of the same states in Python to it.
 """
 
 from __future__ import annotations
@@ -41,6 +48,7 @@ from coursekit.views import twin_web as tw
 DURATION = 10.0
 MICROSTEP = 8
 WARMUP, REPEATS, PY_REPEATS = 5, 30, 5
+EXPLORER_CHANGES = 30
 AIM_REAL_TIME = 100.0
 CHROMIUM = "/usr/bin/chromium"
 PAGE = """<!doctype html><html lang="en"><head><meta charset="utf-8"><link rel="icon" href="data:,">
@@ -83,6 +91,48 @@ def time_python(design: str) -> tuple[float, twin.TwinRun]:
     return statistics.median(times), result
 
 
+_CHANGE_JS = """async ([values]) => {
+  const api = document.querySelector("div.ck-twin").coursekitTwin;
+  const box = document.querySelector("div.ck-twin input[type=text][aria-labelledby$='-gain:kp-l']");
+  const ms = [];
+  for (const v of values) {
+    const before = api.timings.length;
+    box.value = String(v);
+    box.dispatchEvent(new Event("change"));
+    while (api.timings.length === before) await new Promise((r) => requestAnimationFrame(r));
+    ms.push(api.timings[api.timings.length - 1].update_ms);
+  }
+  return ms;
+}"""
+
+
+def time_explorer(browser: Any, site: Path, url: str) -> tuple[float, float, float]:
+    """Chapter 7's explorer: (median, p95) of the page's update (ms) over typed Kp changes, and the
+    median Python ``state_run`` of the same states (ms)."""
+    from coursekit.views.twin_web import state as ts
+    from coursekit.views.twin_web_widget import twin_explorer_html
+
+    (site / "coursekit-twin.js").write_text(tw.bundle(), encoding="utf-8")
+    (site / "explorer.html").write_text('<!doctype html><html lang="en"><head><meta charset="utf-8">'
+                                        '<link rel="icon" href="data:,"><title>twin explorer benchmark</title></head>'
+                                        "<body>" + twin_explorer_html(url="./coursekit-twin.js") + "</body></html>",
+                                        encoding="utf-8")
+    kp = ts.default_state()["gains"]["kp"]
+    values = [kp * (0.8 + 0.4 * i / EXPLORER_CHANGES) for i in range(EXPLORER_CHANGES)]
+    page = browser.new_page(viewport={"width": 1280, "height": 900})
+    page.goto(url)
+    page.wait_for_function("() => !!document.querySelector('div.ck-twin')?.coursekitTwin?.result()")
+    page.evaluate(_CHANGE_JS, [values[:5]])                       # warm-up
+    ms = page.evaluate(_CHANGE_JS, [values])
+    page.close()
+    py = []
+    for v in values:
+        t0 = time.perf_counter()
+        ts.state_run({"gains": {"kp": v}})
+        py.append(time.perf_counter() - t0)
+    return statistics.median(ms), float(np.percentile(ms, 95)), 1e3 * statistics.median(py)
+
+
 def main() -> int:
     try:
         from playwright.sync_api import sync_playwright
@@ -116,6 +166,7 @@ def main() -> int:
                         and np.allclose(js["tilt"], ref.tilt, rtol=0, atol=1e-9))
                 rows.append((design, n, statistics.median(js["ms"]), float(np.percentile(js["ms"], 95)),
                              py_s * 1e3, same))
+            explorer = time_explorer(browser, site, url.rsplit("/", 1)[0] + "/explorer.html")
             browser.close()
         server.shutdown()
         server.server_close()
@@ -132,6 +183,10 @@ def main() -> int:
               f"{'yes' if same else 'NO'}")
     verdict = "meets" if worst >= AIM_REAL_TIME else "MISSES"
     print(f"smallest ratio to real time: {worst:.0f}x ({verdict} the aim of {AIM_REAL_TIME:.0f}x)")
+    page_ms, page_p95, py_ms = explorer
+    print(f"chapter 7's explorer, {EXPLORER_CHANGES} typed Kp changes (5 s release, 1/4 step): page update median "
+          f"{page_ms:.1f} ms (p95 {page_p95:.1f} ms: check, config, run, verdict, three canvases); Python state_run "
+          f"median {py_ms:.1f} ms; Python/page {py_ms / page_ms:.1f}x")
     return 0 if all(r[-1] for r in rows) else 1
 
 

@@ -463,3 +463,59 @@ def test_layout_at_1280_and_390_px(chromium: Any, site: str, width: int) -> None
         assert not errors, errors
     finally:
         ctx.close()
+
+
+# =========================================================================== the live widget, in JupyterLab
+
+_LAB_API = ("() => [...document.querySelectorAll('[data-bench=explorer] *')].find((e) => e.coursekitTwin)"
+            "?.coursekitTwin")
+_FIND = """\
+import gc
+from coursekit.views.twin_web_widget import TwinExplorer
+w = [o for o in gc.get_objects() if isinstance(o, TwinExplorer)][-1]
+w.microstep = 8"""
+
+
+@pytest.mark.browser
+def test_lab_runs_the_same_module_live(chromium: Any) -> None:
+    """JupyterLab on a copy of chapter 7: the explorer cell shows the widget (the bundle as its _esm);
+    Python sets a trait and the page reruns with it; a gain typed in the page reaches Python, whose
+    run of the state equals the page's; a refused value typed in the page reaches no trait."""
+    from test_explorer_widget import _lab_bench
+    from test_twin_web import compare
+
+    browser = chromium.require()
+    bench = _lab_bench()
+    deadline = bench.STEP_DEADLINE_MS
+    api = f"({_LAB_API})()"
+    with bench.jupyter_lab(ROOT / "notebooks" / "07_firmware_twin.ipynb") as (url, _name):
+        page = bench.open_explorer(browser, url, pattern=r"twin_explorer\(\)")
+        try:
+            page.wait_for_function(f"() => !!{api}?.result()", timeout=deadline)
+            assert page.evaluate(f"() => {api}.ranState().microstep") == ts.default_state()["microstep"]
+            bench.run_cell(page, _FIND, "python")                           # Python moves the page
+            page.wait_for_function(f"() => {api}.ranState().microstep === 8", timeout=deadline)
+            box = page.locator("[data-bench=explorer] input[type=text][aria-labelledby$='-gain:kp-l']")
+            box.fill("7,5")
+            box.press("Enter")
+            page.wait_for_function(f"() => {api}.ranState().gains.kp === 7.5", timeout=deadline)
+            bench.run_cell(page, "import json\nprint('STATE=' + json.dumps(w.state()))\n"
+                                 "print('REF=' + json.dumps(w.reference()))", "read")
+            page.wait_for_function("() => /REF=/.test(document.querySelector('[data-bench=read] "
+                                   ".jp-OutputArea-output')?.innerText || '')", timeout=deadline)
+            text = page.locator("[data-bench=read] .jp-OutputArea-output").first.inner_text()
+            lines = {ln.split("=", 1)[0]: json.loads(ln.split("=", 1)[1]) for ln in text.splitlines() if "=" in ln}
+            shown = json.loads(page.evaluate(f"() => JSON.stringify({{s: {api}.ranState(), r: {api}.result()}})"))
+            assert lines["STATE"] == shown["s"] and lines["STATE"]["gains"]["kp"] == 7.5
+            assert compare(shown["r"], lines["REF"]) == []
+            box.fill("1e400")                                  # refused in the page, Python keeps 7.5
+            box.press("Enter")
+            page.wait_for_function(f"() => !!{api}.errors()['gain:kp']", timeout=deadline)
+            bench.run_cell(page, "print(f'kp={w.gains[\"kp\"]!r}')", "kp")
+            page.wait_for_function("() => /kp=/.test(document.querySelector('[data-bench=kp] "
+                                   ".jp-OutputArea-output')?.innerText || '')", timeout=deadline)
+            assert page.locator("[data-bench=kp] .jp-OutputArea-output").first.inner_text().strip() == "kp=7.5"
+            assert page.locator("[data-bench=explorer] .ck-twin-fallback").count() == 0
+            assert page._ck_errors == []
+        finally:
+            page.close()

@@ -59,9 +59,10 @@ function floorView(drawing, res, w, h) {
   return { s, cam, floor: h - 22, half };
 }
 
-/** The robot at tick k of res; push: the config's push (or null). Returns {s, cx, floor, axle}. */
+/** The robot at tick k of res; push: the config's push (or null). Returns {s, cx, floor, axle} (null before layout). */
 export function drawRobot(canvas, drawing, res, k, push) {
   const [ctx, w, h] = prepare(canvas);
+  if (w < 60 || h < 60) return null;      // not laid out yet (a notebook output being built): nothing to draw
   const { R, H, L, l } = drawing;
   const fv = floorView(drawing, res, w, h), s = fv.s;
   const i = Math.max(0, Math.min(res.n - 1, k));
@@ -121,10 +122,11 @@ export function drawRobot(canvas, drawing, res, k, push) {
 
 /**
  * A time plot. spec = {t, series: [{y, color, width, dash}], events: [{t, color}], band: [t0, t1] | null,
- * lines: [{y, color}], cursor: t | null, yTitle, xTitle}. Returns {X, Y, view, box}.
+ * lines: [{y, color}], cursor: t | null, yTitle, xTitle}. Returns {X, Y, view, box} (null before layout).
  */
 export function drawTraces(canvas, spec) {
   const [ctx, w, h] = prepare(canvas);
+  if (w < 60 || h < 60) return null;
   const t = spec.t, n = t.length;
   let y0 = Infinity, y1 = -Infinity;
   for (const sr of spec.series) for (const v of sr.y) if (Number.isFinite(v)) { y0 = Math.min(y0, v); y1 = Math.max(y1, v); }
