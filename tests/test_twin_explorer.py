@@ -69,7 +69,7 @@ def like_page(data: dict[str, Any], state: dict[str, Any]) -> dict[str, Any]:
 
 
 def test_the_json_is_what_config_gives_for_the_default_state() -> None:
-    start = twin_web.static_state()
+    start = ts.static_state()
     text = json.dumps(start, allow_nan=False)
     assert json.loads(text) == start
     data = start.pop("data")
@@ -209,7 +209,7 @@ def test_explorer_is_static_without_a_kernel_and_live_with_one(monkeypatch: pyte
     assert html == tww.twin_explorer_html(law="cascade")
     assert 'class="ck-twin"' in html and f'import("{tww.STATIC_URL}")' in html and "mountStatic" in html
     embedded = json.loads(html.split('<script type="application/json">')[1].split("</script>")[0])
-    assert embedded == json.loads(json.dumps(twin_web.static_state(law="cascade")))
+    assert embedded == json.loads(json.dumps(ts.static_state(law="cascade")))
     monkeypatch.setenv(live.LIVE_ENV, "1")
     widget = tww.twin_explorer(law="cascade")
     assert isinstance(widget, tww.TwinExplorer) and widget.law == "cascade"

@@ -17,7 +17,7 @@ a push and the run's length (:mod:`coursekit.views.twin_web.state`). It runs in 
   Python run of what the page shows, for cross-checks, and :meth:`TwinExplorer.describe` adds
   what only Python computes (the torque and grip the run needs).
 * **static** (the built book, offline): :func:`twin_explorer_html` writes a
-  ``<div class="ck-twin">`` holding :func:`coursekit.views.twin_web.static_state` as a
+  ``<div class="ck-twin">`` holding :func:`coursekit.views.twin_web.state.static_state` as a
   ``<script type="application/json">`` child and a ``<script type="module">`` that imports
   ``mountStatic`` from ``../_static/coursekit-twin.js`` (written once per site by
   :mod:`coursekit.sphinx_offline`).
@@ -174,10 +174,10 @@ for (const el of document.querySelectorAll("div.ck-twin:not([data-ck-mounted])")
 def twin_explorer_html(*, url: str = STATIC_URL, **values: Any) -> str:
     """The static embed of the twin explorer, starting at ``values`` (see the module docstring).
 
-    The JSON child is :func:`coursekit.views.twin_web.static_state` of ``values``; ``url``: where
+    The JSON child is :func:`coursekit.views.twin_web.state.static_state` of ``values``; ``url``: where
     the page imports the module from.
     """
-    state = twin_web.static_state(**values)
+    state = ts.static_state(**values)
     return ('<div class="ck-twin" role="group" aria-label="firmware twin explorer: the robot on its firmware, '
             'rerun in the browser">\n'
             f'<script type="application/json">{_script_json(state)}</script>\n'

@@ -40,7 +40,7 @@ from coursekit.sim.twin import FALLEN, Hardware, Scenario, TwinRun, run_argument
 from coursekit.sources import cintra2021 as src
 
 __all__ = ["LAW_TYPES", "OUTPUT_KEYS", "TWIN_EXPLORER_JS", "TWIN_JS", "bundle", "config", "constants", "events",
-           "law_config", "reference", "source", "static_state"]
+           "law_config", "reference", "source"]
 
 #: The ES module (no imports, no build step): ``run(config)``, ``checkConfig(config)``.
 TWIN_JS = Path(__file__).with_name("twin.js")
@@ -66,13 +66,6 @@ def bundle() -> str:
     from coursekit.views.explorer_web import jsmodules
 
     return jsmodules.bundle(TWIN_EXPLORER_JS)
-
-
-def static_state(**values: Any) -> dict[str, Any]:
-    """The JSON the twin explorer's page starts from: :func:`coursekit.views.twin_web.state.static_state`."""
-    from coursekit.views.twin_web import state
-
-    return state.static_state(**values)
 
 
 def source() -> str:
