@@ -17,7 +17,10 @@ animation frame each.
   and coursekit; no drawing), for the ratio.
 
 Medians and 95th percentiles in ms; aims (issue 24): median <= 8 ms, p95 <= 16 ms per plant
-version, with either compensator. The last line is the ratio of the medians, Python / JS.
+version, with either compensator. Since a shared machine's load changes the times, each case also prints
+``studioCompute`` against the explorer's ``compute`` (its PID, the baseline the explorer's benchmark
+holds to the same aims), timed interleaved in the same page; the last lines are the median of that ratio
+and the ratio of the medians, Python / JS.
 """
 
 from __future__ import annotations
@@ -37,6 +40,7 @@ from typing import Any
 import numpy as np
 
 from coursekit.design.compensator import Compensator
+from coursekit.views import explorer_web as ew
 from coursekit.views.explorer_web import studio
 
 N_DRAGS = 150
@@ -48,8 +52,9 @@ PAGE = """<!doctype html><html lang="en"><head><meta charset="utf-8"><link rel="
 <title>studio benchmark</title></head><body><div id="st"><script type="application/json">__STATE__</script></div>
 <script type="module">
 import * as studio from "./studio.js";
+import * as explorer from "./explorer.js";
 const el = document.getElementById("st");
-window.bench = { studio, el, stop: studio.mountStudioStatic(el) };
+window.bench = { studio, explorer, el, stop: studio.mountStudioStatic(el) };
 </script></body></html>"""
 
 
@@ -68,6 +73,20 @@ def six_roots(plant: dict[str, Any]) -> dict[str, Any]:
     s = float(max(1.0, *np.abs(np.roots(plant["den"]))))
     return Compensator(start.gain * 30, (complex(-s, 0.5 * s), complex(-0.3 * s, 0)),
                        (0j, complex(-8 * s, 3 * s), complex(-12 * s, 0))).to_json()
+
+
+#: Median times (ms) of the explorer's compute (its PID at the plant's start) and of studioCompute on one
+#: state, interleaved so that both see the same load.
+BASELINE_JS = """([plant, params, state]) => {
+  const e = window.bench.explorer.compute, s = window.bench.studio.studioCompute, te = [], ts = [];
+  for (let i = 0; i < 10; i++) { e(plant, params); s(plant, state); }
+  for (let i = 0; i < 40; i++) {
+    let t0 = performance.now(); e(plant, params); te.push(performance.now() - t0);
+    t0 = performance.now(); s(plant, state); ts.push(performance.now() - t0);
+  }
+  const med = (a) => a.sort((x, y) => x - y)[a.length >> 1];
+  return { explorer: med(te), studio: med(ts) };
+}"""
 
 
 def drag_first_zero(page: Any) -> list[dict[str, Any]]:
@@ -97,12 +116,13 @@ def main() -> int:
 
     site = Path(tempfile.mkdtemp(prefix="studio-bench-"))
     (site / "studio.js").write_text(studio.bundle(), encoding="utf-8")
+    (site / "explorer.js").write_text(ew.bundle(), encoding="utf-8")   # the baseline, in the same page
     (site / "index.html").write_text(
         PAGE.replace("__STATE__", json.dumps(studio.studio_state()).replace("</", "<\\/")), encoding="utf-8")
     server = ThreadingHTTPServer(("127.0.0.1", 0), functools.partial(_Quiet, directory=str(site)))
     threading.Thread(target=server.serve_forever, daemon=True).start()
     url = f"http://127.0.0.1:{server.server_address[1]}/index.html"
-    all_js, all_py, worst = [], [], []
+    all_js, all_py, worst, ratios = [], [], [], []
     try:
         with sync_playwright() as pw:
             exe = CHROMIUM if Path(CHROMIUM).is_file() else None
@@ -127,6 +147,10 @@ def main() -> int:
                         print(f"only {len(records)} updates recorded for {N_DRAGS} moves")
                         return 1
                     js = [r["update_ms"] for r in records]
+                    base = page.evaluate(BASELINE_JS, [plant, {**{k: plant["defaults"][k] for k in ew.PARAMS}},
+                                                       {"compensator": comp, "requirements": plant["studio"]["requirements"],
+                                                        "sample_time": plant["defaults"]["sample_time"]}])
+                    ratios.append(base["studio"] / base["explorer"])
                     py = []
                     for s in states:
                         t0 = time.perf_counter()
@@ -135,7 +159,8 @@ def main() -> int:
                     met = statistics.median(js) <= AIM_MEDIAN_MS and float(np.percentile(js, 95)) <= AIM_P95_MS
                     worst.append(met)
                     print(f"{plant['id']:<18} {name:<9} JS update (compute + 4 views): {summary(js)} "
-                          f"[{'met' if met else 'NOT met'}]; Python reference {summary(py)}")
+                          f"[{'met' if met else 'NOT met'}]; Python reference {summary(py)}; studioCompute "
+                          f"{base['studio']:.2f} ms = {ratios[-1]:.2f} x the explorer's compute ({base['explorer']:.2f} ms, its PID)")
                     all_js += js
                     all_py += py
             browser.close()
@@ -147,6 +172,8 @@ def main() -> int:
         shutil.rmtree(site, ignore_errors=True)
     print(f"all cases: JS update {summary(all_js)} (aim median <= {AIM_MEDIAN_MS:g} ms, p95 <= {AIM_P95_MS:g} ms "
           f"per case: {'met in every case' if all(worst) else 'NOT met in every case'})")
+    print(f"ratio studioCompute / the explorer's compute (same page, same run; median over cases) = "
+          f"{statistics.median(ratios):.2f}")
     print(f"ratio python/js (median update) = {statistics.median(all_py) / statistics.median(all_js):.2f}")
     return 0
 

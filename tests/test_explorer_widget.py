@@ -395,8 +395,39 @@ def test_lab_runs_the_same_module_live(chromium):
             assert page._ck_errors == []
             assert page.locator(f"{root} .ck-explorer-fallback").count() == 0   # the widget, not the embed
             page.locator(root).screenshot(path=str(_screenshot_dir() / "05_explorer_lab.png"))
+            _studio_round_trip(bench, page, deadline)
         finally:
             page.close()
+
+
+_STUDIO_API = ("(sel) => [...document.querySelectorAll(sel + ' *')].find((e) => e.coursekitStudio)"
+               "?.coursekitStudio")
+
+
+def _studio_round_trip(bench: Any, page: Any, deadline: float) -> None:
+    """The design studio in the same Lab session: the widget renders the studio's module, a
+    controller set from Python reaches the page, a gain typed in the page (a decimal comma)
+    reaches Python, and ``controller()`` is that design as a transfer function."""
+    root = "[data-bench=studio]"
+    bench.run_cell(page, "from coursekit.views.studio_widget import DesignStudio\n"
+                         "import control\nstudio_w = DesignStudio('robot-corrected')\nstudio_w", "studio")
+    page.wait_for_function(f"(sel) => !!({_STUDIO_API})(sel)?.result()", arg=root, timeout=deadline)
+    bench.run_cell(page, "studio_w.set_controller(control.tf([-2.0, -20.0], [1.0, 0.0]))", "studio-set")
+    page.wait_for_function(f"""(sel) => {{ const s = ({_STUDIO_API})(sel).state().compensator;
+        return s.gain === -2 && s.zeros.length === 1 && Math.abs(s.zeros[0][0] + 10) < 1e-12; }}""",
+                           arg=root, timeout=deadline)
+    page.wait_for_function(f"(sel) => ({_STUDIO_API})(sel).result().gain === -2", arg=root, timeout=deadline)
+    page.locator(f"{root} input[id$='-gain']").fill("-3,5")
+    page.wait_for_function(f"(sel) => ({_STUDIO_API})(sel).result().gain === -3.5", arg=root, timeout=deadline)
+    bench.run_cell(page, "c = studio_w.controller()\nprint(f'gain={studio_w.compensator[\"gain\"]!r} "
+                         "num={c.num[0][0].tolist()} den={c.den[0][0].tolist()}')", "studio-read")
+    page.wait_for_function("() => /gain=/.test(document.querySelector("
+                           "'[data-bench=studio-read] .jp-OutputArea-output')?.innerText || '')", timeout=deadline)
+    text = page.locator("[data-bench=studio-read] .jp-OutputArea-output").first.inner_text().strip()
+    assert text == "gain=-3.5 num=[-3.5, -35.0] den=[1.0, 0.0]", text
+    assert page.locator(f"{root} .ck-studio-fallback").count() == 0
+    assert page._ck_errors == []
+    page.locator(root).screenshot(path=str(_screenshot_dir() / "studio_lab.png"))
 
 
 def _screenshot_dir() -> Path:

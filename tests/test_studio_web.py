@@ -472,3 +472,79 @@ def test_chapter_12_s_studio_holds_the_placed_lead_lag_and_the_report_s_limit() 
     k_max = ultimate_gain(shape).k_cr
     assert printed["margins"]["gm_lower"] * REPORT_LEAD_LAG.gain == pytest.approx(k_max, rel=1e-6)
     assert printed["nyquist"]["Z"] == int(np.sum(control.feedback(Compensator.from_lead_lag(REPORT_LEAD_LAG).tf * G, 1).poles().real > 0)) == 2
+
+
+# =========================================================================== the widget and the embed
+
+
+def test_the_widget_s_controller_round_trips_and_bad_values_name_their_field() -> None:
+    from coursekit.views.studio_widget import DesignStudio
+
+    w = DesignStudio("robot-corrected")
+    start = Compensator.from_json(w.plant["studio"]["compensator"])
+    assert Compensator.from_json(w.compensator) == start
+    state = json.loads(json.dumps(w.get_state()))                 # what the page receives
+    assert state["compensator"] == start.to_json() and state["plant_id"] == "robot-corrected"
+    lead = control.tf([30.0, 90.0], [1.0, 40.0])                    # 30 (s + 3)/(s + 40)
+    w.set_controller(lead)
+    c = w.controller()
+    assert np.allclose(c.num[0][0], lead.num[0][0]) and np.allclose(c.den[0][0], lead.den[0][0])
+    assert w.reference()["gain"] == pytest.approx(30.0)
+    with pytest.raises(ValueError, match="gain"):
+        w.compensator = {"gain": float("inf"), "zeros": [], "poles": []}
+    with pytest.raises(ValueError, match="sample_time"):
+        w.sample_time = 0.0
+    with pytest.raises(ValueError, match="wc_min"):
+        w.requirements = {**w.requirements, "wc_min": 50.0, "wc_max": 5.0}
+    with pytest.raises(ValueError, match="controller"):
+        w.set_controller("PID")
+    w.reset()
+    assert Compensator.from_json(w.compensator) == start
+
+
+def test_the_static_embed_carries_the_state_and_imports_the_shipped_module(tmp_path: Path) -> None:
+    from coursekit import sphinx_offline
+    from coursekit.views import studio_widget
+
+    html = studio_widget.studio_html("propeller-printed")
+    assert 'class="ck-studio"' in html and "../_static/coursekit-studio.js" in html
+    assert (sphinx_offline.STUDIO_STATIC, sphinx_offline.STUDIO_JS) in sphinx_offline.BUNDLES
+    assert studio_widget.STATIC_URL == "../_static/" + sphinx_offline.STUDIO_STATIC
+    written = sphinx_offline.copy_bundles(tmp_path)
+    assert (tmp_path / "coursekit-studio.js").read_text(encoding="utf-8") == studio.bundle()
+    assert tmp_path / "coursekit-studio.js" in written
+    assert repr(studio_widget.design_studio("robot-published")).startswith("design studio on robot-published")
+
+
+@pytest.mark.browser
+def test_book_pages_mount_every_studio(chromium: Any, built_book: Any) -> None:
+    """The built chapters 10 and 12: every ``div.ck-studio`` mounts from the shipped module, at 1280 and 390 px."""
+    browser = chromium.require()
+    html_dir = built_book.html_dir
+    assert (html_dir / "_static" / "coursekit-studio.js").is_file()
+    with serve_directory(html_dir, name="book-http-studio") as base:
+        for rel in ("notebooks/10_balancing.html", "notebooks/12_propeller_tuning.html"):
+            for width, touch in ((1280, False), (390, True)):
+                ctx = browser.new_context(viewport={"width": width, "height": 900}, has_touch=touch, is_mobile=touch)
+                page = ctx.new_page()
+                page.set_default_timeout(TIMEOUT_MS)
+                errors: list[str] = []
+                page.on("pageerror", lambda e: errors.append(str(e)))
+                scripts: list[str] = []
+                page.on("request", lambda r: scripts.append(r.url) if r.url.endswith(".js") else None)
+                page.goto(base + rel, wait_until="load")
+                n = page.locator("div.ck-studio").count()
+                assert n == 1, rel
+                page.wait_for_function("() => document.querySelector('div.ck-studio[data-ck-mounted]')"
+                                       " && !document.querySelector('.ck-studio-fallback')"
+                                       " && [...document.querySelectorAll('div.ck-studio *')].some((e) => e.coursekitStudio?.result())")
+                assert errors == [], errors
+                assert sum(u.endswith("/_static/coursekit-studio.js") for u in scripts) == 1
+                wide = page.evaluate("() => { const W = document.documentElement.clientWidth;"
+                                     " return [...document.querySelectorAll('.cks *')].filter((e) => e.getBoundingClientRect().right > W + 1).length; }")
+                assert wide == 0, (rel, width)
+                el = page.locator("div.ck-studio").first
+                el.scroll_into_view_if_needed()
+                SCREENSHOTS.mkdir(parents=True, exist_ok=True)
+                el.screenshot(path=str(SCREENSHOTS / f"studio-{rel.split('/')[1][:2]}-book-{width}.png"))
+                ctx.close()

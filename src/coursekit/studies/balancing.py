@@ -293,16 +293,26 @@ def _margins(L: Any, discrete: bool) -> Margins:
     """Margins from :func:`gain_margins` and the frequency response on a dense grid (up to the Nyquist
     frequency, pi/T, when sampled).
 
-    Phase margin: at each crossing of ``|L| = 1``, ``180 deg + arg L`` wrapped into
-    ``(-180, 180]``; the smallest is reported. Peak sensitivity: ``max |1/(1 + L)|`` over the grid.
+    Phase margin: at each crossing of ``|L| = 1`` (bracketed on the grid, then solved to full
+    precision by Brent's method on ``log |L|``), ``180 deg + arg L`` wrapped into ``(-180, 180]``;
+    the smallest is reported. Peak sensitivity: ``max |1/(1 + L)|`` over the grid.
     """
+    from scipy.optimize import brentq
+
     lower, upper = gain_margins(L)
     w = np.geomspace(1e-2, math.pi / L.dt * (1 - 1e-9) if discrete else 3e3, 20000)
-    with np.errstate(invalid="ignore", divide="ignore"):
-        resp = np.asarray(L(np.exp(1j * w * L.dt)) if discrete else L(1j * w)).reshape(-1)
+
+    def at(x: Any) -> Any:
+        with np.errstate(invalid="ignore", divide="ignore"):
+            return np.asarray(L(np.exp(1j * x * L.dt)) if discrete else L(1j * x)).reshape(-1)
+
+    resp = at(w)
     mag = np.abs(resp)
     idx = np.flatnonzero(np.diff(np.sign(mag - 1.0)) != 0)
-    pms = [(math.degrees(np.angle(-resp[i])), w[i]) for i in idx]
+    pms = []
+    for i in idx:
+        wc_i = brentq(lambda x: float(np.log(np.abs(at(np.array([x]))[0]))), w[i], w[i + 1], xtol=1e-14, rtol=1e-13)
+        pms.append((math.degrees(np.angle(-at(np.array([wc_i]))[0])), float(wc_i)))
     pm, wc = min(pms) if pms else (math.inf, math.nan)
     S = 1.0 / (1.0 + resp)
     return Margins(loop_is_stable(L), lower, upper, float(pm), float(wc), float(np.max(np.abs(S))))

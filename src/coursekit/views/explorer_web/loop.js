@@ -37,8 +37,9 @@ function permutations(n) {
   return out;
 }
 
-function matchRow(prev, next, big, costOnly = false) {
-  // the permutation of `next` continuing `prev` at least total distance; [row, cost]
+function matchRow(prev, next, big, costOnly = false, exactUpTo = 6) {
+  // the permutation of `next` continuing `prev` at least total distance (every permutation up to
+  // exactUpTo roots, nearest-first beyond); [row, cost]
   const n = prev.length;
   const d = new Float64Array(n * n); // d[i * n + j] = |next_i - prev_j|, infinity taken as `big`
   for (let i = 0; i < n; i++) {
@@ -48,7 +49,7 @@ function matchRow(prev, next, big, costOnly = false) {
       d[i * n + j] = Math.hypot(ar - br, ai - bi);
     }
   }
-  if (n <= 6) {
+  if (n <= exactUpTo) {
     let best = null, bestCost = Infinity;
     for (const perm of permutations(n)) {
       let c = 0;
@@ -68,9 +69,11 @@ function matchRow(prev, next, big, costOnly = false) {
   return [row, cost];
 }
 
-export function sortedLocus(loopNum, loopDen, gainSign, kRef, nGains, scale) {
+export function sortedLocus(loopNum, loopDen, gainSign, kRef, nGains, scale, exactUpTo = 6) {
   // coursekit.design.explorer_locus.sorted_locus: [0, log-spaced gains around kRef], refined
-  // (up to four rounds) where the roots move furthest, then sorted into branches.
+  // (up to four rounds) where the roots move furthest, then sorted into branches. exactUpTo: the
+  // largest number of branches matched row to row by trying every permutation (the Python's 6;
+  // the design studio, whose loops reach order 10, passes less and matches the rest nearest-first).
   const nBase = Math.max(2, Math.floor(nGains / 2));
   const [d0, d1] = GAIN_DECADES;
   let grid = [0];
@@ -82,7 +85,7 @@ export function sortedLocus(loopNum, loopDen, gainSign, kRef, nGains, scale) {
   const jump = (a, b) => {
     const c = jumps.get(a);
     if (c && c[0] === b) return c[1];
-    const cost = matchRow(a, b, big, true)[1];
+    const cost = matchRow(a, b, big, true, exactUpTo)[1];
     jumps.set(a, [b, cost]);
     return cost;
   };
@@ -110,7 +113,7 @@ export function sortedLocus(loopNum, loopDen, gainSign, kRef, nGains, scale) {
     rows = merged.map((m) => m[1]);
   }
   const sorted = [rows[0]];
-  for (let i = 1; i < rows.length; i++) sorted.push(matchRow(sorted[i - 1], rows[i], 1e300)[0]);
+  for (let i = 1; i < rows.length; i++) sorted.push(matchRow(sorted[i - 1], rows[i], 1e300, false, exactUpTo)[0]);
   return { grid, rows: sorted };
 }
 

@@ -19,7 +19,9 @@ import { sortedLocus, gainForPoint, sampledLoop, designPole, overshootText, FINA
 import { checkCompensator, compensatorTf, compensatorRoots, compensatorProblems, asPid, tustinCompensator } from "./compensator.js";
 import { frequencyGrid, freqResp, loopMargins, nyquistCount } from "./frequency.js";
 
-const STUDIO_GAINS = 240;     // points of the locus's gain grid (loop.js's N_GAINS)
+const STUDIO_GAINS = 160;     // points of the locus's gain grid (the explorer's 240 for its PID; 160 keeps
+                              // a loop of order 10 within a frame, and the refinement puts them where the roots move)
+const STUDIO_EXACT_MATCH = 4; // branches matched by every permutation; more, nearest-first (loop.js's matchRow)
 const STUDIO_SAMPLES = 401;   // points of the continuous step response (loop.js's N_SAMPLES)
 const STUDIO_BODE_POINTS = 300;
 const BAND = 0.02;            // the settling band, 2 % of the reference
@@ -163,7 +165,7 @@ export function studioCompute(plant, state) {
   if (!(Number.isFinite(kRef) && kRef > 0)) kRef = K !== 0 ? Math.abs(K) : 1;
   let scale = 1;
   for (const z of [...olPoles, ...olZeros, pole]) if (isFiniteC(z)) scale = Math.max(scale, cabs(z));
-  const locus = sortedLocus(loopNum, loopDen, gainSign, kRef, STUDIO_GAINS, scale);
+  const locus = sortedLocus(loopNum, loopDen, gainSign, kRef, STUDIO_GAINS, scale, STUDIO_EXACT_MATCH);
   const branches = [];
   for (let j = 0; j < loopDen.length - 1; j++) branches.push(locus.rows.map((row) => row[j]));
 
