@@ -2,12 +2,19 @@
 graded from made-up submissions, scores asserted per exercise.
 
 One module fixture builds chapters 1, 4 and 8 (``otter assign``; 8's answers are tuples) and grades
-a folder of submissions with ``otter run``, no Docker, in two worker processes: per chapter a correct
+a folder of submissions with ``otter run``, no Docker, three at a time: per chapter a correct
 one (the answers the package computes), one with a sign error and one with the published value where
 it is wrong (both from ``Exercise.mistakes()``; a right answer where an exercise lists no such mistake),
-one whose first answer cell raises, one whose last answer cell loops forever (stopped by the cell time
+one whose first answer cell raises, one whose last answer cell never ends (stopped by the cell time
 limit, the rest graded), an empty one (the notebook as handed out); and once a notebook that turns the
-cell alarm off and loops (killed at the submission's time limit) and a file that is not a notebook.
+cell alarm off and never ends (killed at the submission's time limit) and a file that is not a notebook.
+
+The cells that never end wait for their limits, which cannot be short (a legitimate cell must
+always fit in one): chapter 1's spins on the processor, as a student's endless loop does, and the
+others sleep in a loop (:data:`FOREVER`), which the cell alarm stops the same way (the handler
+raises in the kernel's main thread, between two bytecodes or out of the interrupted sleep) and
+SIGKILL ends the same way, without taking a core from the other tests for 15 to 60 s. Since those
+workers mostly wait, three submissions are graded at a time.
 """
 
 from __future__ import annotations
@@ -27,6 +34,11 @@ from coursekit.exercises import exercise, exercises
 CHAPTERS = (1, 4, 8)
 CELL_TIMEOUT = 15.0     # a legitimate cell takes at most ~3 s on a loaded machine
 TIME_LIMIT = 60.0      # a whole legitimate submission ~10 s
+#: A cell that never ends, on the processor (``spin``) or asleep (``sleep``; see the module).
+FOREVER = {"spin": "while True:\n    pass", "sleep": "import time\nwhile True:\n    time.sleep(1)"}
+#: Which never-ending cell each chapter's "loops" submission has.
+LOOPS = {1: "spin", 4: "sleep", 8: "sleep"}
+JOBS = 3
 SIGN = re.compile(r"sign|upside down")
 PUBLISHED = re.compile(r"published|as printed|as the report prints")
 
@@ -80,7 +92,7 @@ def _plan(chapter: int) -> dict[str, dict[str, tuple[str, tuple[int, str]]]]:
         "sign": with_mistake(SIGN),
         "published": with_mistake(PUBLISHED),
         "raises": {**right, first: (f"{var(first)} = 1 / 0", (0, "raised ZeroDivisionError"))},
-        "loops": {**right, last: (f"{var(last)} = None\nwhile True:\n    pass", (0, "cell timed out"))},
+        "loops": {**right, last: (f"{var(last)} = None\n{FOREVER[LOOPS[chapter]]}", (0, "cell timed out"))},
         "empty": {i: ("", (0, "no answer")) for i in ids},
     }
 
@@ -111,7 +123,7 @@ def graded(built, tmp_path_factory):
             expected.update({(folder.name, i): want for i, (_, want) in plan.items()})
     # once: a loop that turns the cell alarm off (killed at the time limit), and a file that is no notebook
     nb4 = json.loads(build.student_notebook(built, 4).read_text(encoding="utf-8"))
-    evasive = "import signal\nsignal.signal(signal.SIGALRM, signal.SIG_IGN)\nwhile True:\n    pass"
+    evasive = "import signal\nsignal.signal(signal.SIGALRM, signal.SIG_IGN)\n" + FOREVER["sleep"]
     (subs / "evasive-ch4.ipynb").write_text(json.dumps(_submission(nb4, {"ch4.ex1": evasive})))
     expected.update({("evasive-ch4", i): (0, "notebook timed out") for i in _ids(4)})
     (subs / "garbage.ipynb").write_text("{ this is not a notebook")
@@ -119,7 +131,7 @@ def graded(built, tmp_path_factory):
     os.chdir(subs.parent)
     try:
         rows = grading.grade_folder(Path(subs.name), Path(built.name), cell_timeout=CELL_TIMEOUT,
-                                    time_limit=TIME_LIMIT, jobs=2)
+                                    time_limit=TIME_LIMIT, jobs=JOBS)
     finally:
         os.chdir(here)
     csv_path = grading.write_csv(rows, built / "grades.csv")
@@ -227,3 +239,72 @@ def test_grading_without_built_assignments_says_what_to_run(tmp_path, capsys):
 
     assert main(["grade", str(tmp_path), "--assignments", str(tmp_path / "none")]) == 2
     assert "make assignments" in capsys.readouterr().err
+
+
+# ---------------------------------------------------------------- the zygote the workers are forked from
+_REPORT = """\
+import json, os, subprocess, sys
+child = subprocess.Popen(["sleep", "600"]) if os.environ.get("SPAWN") else None
+json.dump({"cwd": os.getcwd(), "env": dict(os.environ), "pid": os.getpid(), "sid": os.getsid(0),
+           "grandchild": child.pid if child else None}, open("report.json", "w"))
+print("hello from the worker")
+if os.environ.get("RAISE"):
+    raise ValueError("the worker's own error")
+if child:
+    child.wait()
+"""
+
+
+def _forked(tmp_path, env):
+    from coursekit.assignments.zygote import Zygote
+
+    (tmp_path / "report.py").write_text(_REPORT)
+    zygote = Zygote(preload=())
+    worker = zygote.start("runpy:run_path", ["report.py"], cwd=tmp_path, env=env, log=tmp_path / "log.txt")
+    return zygote, worker
+
+
+def test_a_forked_worker_has_its_folder_its_environment_its_session_and_its_log(tmp_path):
+    env = {"PATH": os.environ["PATH"], "ONLY": "this"}
+    zygote, worker = _forked(tmp_path, env)
+    with zygote:
+        assert worker.wait(timeout=300) == 0
+    report = json.loads((tmp_path / "report.json").read_text())
+    assert report["cwd"] == str(tmp_path)
+    assert report["env"] == env
+    assert report["pid"] == worker.pid == report["sid"] != os.getsid(0)
+    assert (tmp_path / "log.txt").read_text() == "hello from the worker\n"
+
+
+def test_a_forked_worker_that_raises_exits_1_with_its_traceback(tmp_path):
+    zygote, worker = _forked(tmp_path, {"PATH": os.environ["PATH"], "RAISE": "1"})
+    with zygote:
+        assert worker.wait(timeout=300) == 1
+    log = (tmp_path / "log.txt").read_text()
+    assert "hello from the worker" in log and log.strip().splitlines()[-1] == "ValueError: the worker's own error"
+
+
+def test_killing_a_forked_worker_kills_its_session(tmp_path):
+    import subprocess
+    import time
+
+    zygote, worker = _forked(tmp_path, {"PATH": os.environ["PATH"], "SPAWN": "1"})
+    with zygote:
+        deadline = time.monotonic() + 300
+        while not (tmp_path / "report.json").exists() and time.monotonic() < deadline:
+            time.sleep(0.05)
+        grandchild = json.loads((tmp_path / "report.json").read_text())["grandchild"]
+        with pytest.raises(subprocess.TimeoutExpired):
+            worker.wait(timeout=0.2)            # it waits on its `sleep 600`: still running
+        worker.kill()
+        assert worker.wait(timeout=300) == -9
+
+        def alive(pid: int) -> bool:
+            try:
+                return Path(f"/proc/{pid}/stat").read_text().split(") ")[1][0] != "Z"
+            except (OSError, IndexError):
+                return False
+
+        while alive(grandchild) and time.monotonic() < deadline:
+            time.sleep(0.05)
+        assert not alive(grandchild), "the worker's own child outlived the kill of its session"

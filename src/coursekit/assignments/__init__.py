@@ -14,6 +14,7 @@ per student and exercise.
 - :mod:`~coursekit.assignments.build`: writes the otter master notebook, runs ``otter assign``;
 - :mod:`~coursekit.assignments.checks`: the tests' checks, run in the student's kernel;
 - :mod:`~coursekit.assignments.grading`: grades submissions, writes the CSV.
+- :mod:`~coursekit.assignments.zygote`: the warm process the workers of both are forked from.
 
 otter-grader is in the ``instructor`` extra (``pip install -e .[instructor]``; the lock has it).
 """

@@ -5,10 +5,11 @@ otter-assign master notebook: the assignment's config, a setup cell importing co
 chapter's code the exercises build on, and per exercise a question block (the statement, a
 solution cell whose prompt is the chapter's starter cell, a public test of the answer's form and
 a hidden test that grades it with :func:`coursekit.assignments.checks.grade`). :func:`build_chapter`
-runs ``otter assign`` on it, which runs the hidden tests against the solutions (the build fails
-unless every solution scores full marks) and writes ``student/`` (the notebook to hand out:
-solutions and hidden tests removed) and ``autograder/`` (the autograder zip ``otter run`` grades
-with), and copies the zip to ``autograder.zip``.
+runs ``otter assign`` on it (in a worker forked from :mod:`coursekit.assignments.zygote`; its
+output goes to ``chNN/otter-assign.log``), which runs the hidden tests against the solutions (the
+build fails unless every solution scores full marks) and writes ``student/`` (the notebook to hand
+out: solutions and hidden tests removed) and ``autograder/`` (the autograder zip ``otter run``
+grades with), and copies the zip to ``autograder.zip``.
 """
 
 from __future__ import annotations
@@ -17,13 +18,13 @@ import json
 import re
 import shutil
 import subprocess
-import sys
 from concurrent.futures import ThreadPoolExecutor
 from pathlib import Path
 
 import coursekit
 from coursekit.assignments.kernel import kernel_env, skip_slow_imports
 from coursekit.assignments.source import NOTEBOOKS, ChapterSource, read_chapter
+from coursekit.assignments.zygote import Zygote
 from coursekit.exercises import CHAPTERS
 
 __all__ = ["master_notebook", "build_chapter", "build_all", "student_notebook", "autograder_zip",
@@ -132,11 +133,17 @@ def autograder_zip(out: Path, chapter: int) -> Path:
 
 
 def build_chapter(chapter: int, out: Path, *, run_tests: bool = True, notebooks: Path = NOTEBOOKS,
-                  timeout: float = 900.0) -> Path:
+                  timeout: float = 900.0, zygote: Zygote | None = None) -> Path:
     """Build one chapter's assignment into ``out/chNN/`` (see the module); returns that folder.
 
-    RuntimeError (with otter's output) if ``otter assign`` fails, for example when a solution no
-    longer earns full marks (``run_tests``)."""
+    ``otter assign`` runs in a worker forked from ``zygote`` (:mod:`coursekit.assignments.zygote`;
+    :func:`build_all` shares one; by default one of its own). RuntimeError (with otter's output) if
+    it fails, for example when a solution no longer earns full marks (``run_tests``), or takes
+    more than ``timeout`` seconds."""
+    if zygote is None:
+        with Zygote() as own:
+            return build_chapter(chapter, out, run_tests=run_tests, notebooks=notebooks, timeout=timeout,
+                                 zygote=own)
     src = read_chapter(chapter, notebooks)
     out = Path(out).resolve()          # otter assign runs in the chapter's folder
     here = out / assignment_name(chapter)
@@ -144,13 +151,20 @@ def build_chapter(chapter: int, out: Path, *, run_tests: bool = True, notebooks:
     (here / "master").mkdir(parents=True)
     master = here / "master" / student_notebook(out, chapter).name
     master.write_text(json.dumps(master_notebook(src), indent=1) + "\n", encoding="utf-8")
-    cmd = [sys.executable, "-m", "coursekit.assignments.build", str(master), str(here), str(run_tests)]
-    done = subprocess.run(cmd, capture_output=True, text=True, timeout=timeout, cwd=here,
-                          env=kernel_env(here / "master"))
+    log = here / "otter-assign.log"
+    worker = zygote.start("coursekit.assignments.build:_assign", [str(master), str(here), str(run_tests)],
+                          cwd=here, env=kernel_env(here / "master"), log=log)
+    try:
+        returncode = worker.wait(timeout=timeout)
+    except subprocess.TimeoutExpired:
+        returncode = None
+    finally:
+        worker.kill()                  # its session, if anything of it is left
     zips = sorted((here / "autograder").glob("*.zip"))
-    if done.returncode != 0 or not zips or not student_notebook(out, chapter).exists():
-        raise RuntimeError(f"otter assign failed for chapter {chapter} (exit {done.returncode}):\n"
-                           f"{done.stdout[-4000:]}\n{done.stderr[-4000:]}")
+    if returncode != 0 or not zips or not student_notebook(out, chapter).exists():
+        why = f"timed out after {timeout:g} s" if returncode is None else f"exit {returncode}"
+        text = log.read_text(encoding="utf-8", errors="replace") if log.exists() else ""
+        raise RuntimeError(f"otter assign failed for chapter {chapter} ({why}):\n{text[-8000:]}")
     shutil.copyfile(zips[-1], autograder_zip(out, chapter))
     return here
 
@@ -162,8 +176,9 @@ def build_all(out: Path, chapters: list[int] | None = None, *, jobs: int = 2, ru
     chapters = chapters or [int(c[2:]) for c in CHAPTERS]
     out = Path(out).resolve()
     out.mkdir(parents=True, exist_ok=True)
-    with ThreadPoolExecutor(max(1, jobs)) as pool:
-        futures = {ch: pool.submit(build_chapter, ch, out, run_tests=run_tests, notebooks=notebooks)
+    with Zygote() as zygote, ThreadPoolExecutor(max(1, jobs)) as pool:
+        futures = {ch: pool.submit(build_chapter, ch, out, run_tests=run_tests, notebooks=notebooks,
+                                   zygote=zygote)
                    for ch in chapters}
     failed = {ch: f.exception() for ch, f in futures.items() if f.exception() is not None}
     if failed:
@@ -190,7 +205,3 @@ def _assign(master: str, result: str, run_tests: str) -> None:
     import otter.assign
 
     otter.assign.main(master, result, no_pdfs=True, no_run_tests=run_tests != "True")
-
-
-if __name__ == "__main__":
-    _assign(*sys.argv[1:4])

@@ -1,7 +1,8 @@
 """Grading a folder of submissions with otter-grader, without Docker, into one CSV.
 
 Each submission is graded by ``otter run`` (otter's own grading, in a Jupyter kernel of this
-environment) against its chapter's ``autograder.zip``, in a worker process of its own:
+environment) against its chapter's ``autograder.zip``, in a worker process of its own (forked
+from one warm process per batch, :mod:`coursekit.assignments.zygote`, which has imported otter):
 
 - every cell gets ``cell_timeout`` seconds (an alarm raised in the kernel, cell by cell: a cell that
   loops is stopped with a TimeoutError and the rest of the notebook still runs and is graded);
@@ -26,9 +27,7 @@ import csv
 import json
 import os
 import re
-import signal
 import subprocess
-import sys
 import tempfile
 import zipfile
 from concurrent.futures import ThreadPoolExecutor
@@ -38,6 +37,7 @@ from pathlib import Path
 from coursekit.assignments.build import POINTS, autograder_zip
 from coursekit.assignments.kernel import kernel_env, skip_slow_imports
 from coursekit.assignments.source import answer_variable
+from coursekit.assignments.zygote import Zygote
 
 __all__ = ["Row", "grade_submission", "grade_folder", "write_csv", "FIELDS"]
 
@@ -99,16 +99,16 @@ def _rows(student: str, chapter: str, ids: list[str], status_points: dict[str, t
     return [Row(student, chapter, i, status_points[i][0], float(POINTS), status_points[i][1]) for i in ids]
 
 
-def _kill_group(pid: int) -> None:
-    try:
-        os.killpg(pid, signal.SIGKILL)
-    except (ProcessLookupError, PermissionError):
-        pass
-
-
 def grade_submission(path: Path, student: str, assignments: Path, *, cell_timeout: float = 120.0,
-                     time_limit: float = 900.0) -> list[Row]:
-    """Grade one submission (see the module); never raises for what the submission does."""
+                     time_limit: float = 900.0, zygote: Zygote | None = None) -> list[Row]:
+    """Grade one submission (see the module); never raises for what the submission does.
+
+    ``zygote``: the warm process to fork the worker from (:func:`grade_folder` shares one across
+    its batch); by default one of its own."""
+    if zygote is None:
+        with Zygote() as own:
+            return grade_submission(path, student, assignments, cell_timeout=cell_timeout,
+                                    time_limit=time_limit, zygote=own)
     path, assignments = Path(path).resolve(), Path(assignments).resolve()   # the worker runs elsewhere
     try:
         nb = _read_notebook(path)
@@ -124,19 +124,19 @@ def grade_submission(path: Path, student: str, assignments: Path, *, cell_timeou
         sub.write_text(json.dumps(nb), encoding="utf-8")
         env = kernel_env(Path(tmp), cell_timeout)
         out = Path(tmp) / "result.json"
-        cmd = [sys.executable, "-m", "coursekit.assignments.grading", str(ag), str(sub), str(out)]
-        proc = subprocess.Popen(cmd, cwd=tmp, env=env, stdout=subprocess.PIPE, stderr=subprocess.STDOUT,
-                                start_new_session=True, text=True)
+        worker = zygote.start("coursekit.assignments.grading:_worker", [str(ag), str(sub), str(out)],
+                              cwd=Path(tmp), env=env, log=Path(tmp) / "worker.log")
         try:
-            log, _ = proc.communicate(timeout=time_limit)
+            returncode = worker.wait(timeout=time_limit)
         except subprocess.TimeoutExpired:
-            _kill_group(proc.pid)
-            proc.communicate()
+            worker.kill()
+            worker.wait()
             return _rows(student, chapter, ids, {i: (0.0, "notebook timed out") for i in ids})
         finally:
-            _kill_group(proc.pid)           # the worker's session: its kernel too, if it left one
-        if proc.returncode != 0 or not out.exists():
-            last = (log or "").strip().splitlines()[-1:] or ["no output"]
+            worker.kill()                   # the worker's session (its kernel ends with it)
+        if returncode != 0 or not out.exists():
+            log = (Path(tmp) / "worker.log").read_text(encoding="utf-8", errors="replace")
+            last = log.strip().splitlines()[-1:] or ["no output"]
             return _rows(student, chapter, ids, {i: (0.0, f"not graded: {last[0][:80]}") for i in ids})
         result = json.loads(out.read_text(encoding="utf-8"))
     found: dict[str, tuple[float, str]] = {}
@@ -165,9 +165,9 @@ def grade_folder(submissions: Path, assignments: Path, *, cell_timeout: float = 
                  time_limit: float = 900.0, jobs: int = 2) -> list[Row]:
     """Grade every submission under ``submissions`` (``jobs`` at a time), in a stable order."""
     subs = _submissions(submissions)
-    with ThreadPoolExecutor(max(1, jobs)) as pool:
+    with Zygote() as zygote, ThreadPoolExecutor(max(1, jobs)) as pool:
         graded = pool.map(lambda s: grade_submission(s[1], s[0], assignments, cell_timeout=cell_timeout,
-                                                     time_limit=time_limit), subs)
+                                                     time_limit=time_limit, zygote=zygote), subs)
         rows = [r for rs in graded for r in rs]
     return sorted(rows, key=lambda r: (r.student, r.chapter, _exercise_key(r.exercise)))
 
@@ -228,7 +228,3 @@ def _worker(autograder: str, submission: str, out: str) -> None:
     nb = results.notebook
     errors = _cell_errors(json.loads(json.dumps(nb)) if nb is not None else None)
     Path(out).write_text(json.dumps({"questions": questions, "errors": errors}), encoding="utf-8")
-
-
-if __name__ == "__main__":
-    _worker(*sys.argv[1:4])
