@@ -13,7 +13,7 @@ import os
 import re
 import shutil
 import subprocess
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from html.parser import HTMLParser
 from pathlib import Path
 from typing import Any
@@ -100,6 +100,8 @@ class BuiltPage:
     images: int          # <img> elements
     explorers: list[dict[str, Any]]   # each root-locus explorer's embedded state
     twins: int
+    studios: list[dict[str, Any]] = field(default_factory=list)   # each design studio's embedded state
+    twin_explorers: int = 0           # chapter 7's browser twin explorers
 
 
 def _read_page(html_dir: Path, docname: str) -> BuiltPage:
@@ -108,9 +110,12 @@ def _read_page(html_dir: Path, docname: str) -> BuiltPage:
     parser.feed(source)
     states = [json.loads(m) for m in re.findall(
         r'<div class="ck-explorer"[^>]*>\s*<script type="application/json">(.*?)</script>', source, re.S)]
+    studios = [json.loads(m) for m in re.findall(
+        r'<div class="ck-studio"[^>]*>\s*<script type="application/json">(.*?)</script>', source, re.S)]
     return BuiltPage(docname, _norm("".join(parser.h1 or [])), _norm(" ".join(parser.text)),
                      [_norm(c) for c in parser.code], len(re.findall(r"<img\b", source)), states,
-                     len(re.findall(r'class="coursekit-twin-animation"', source)))
+                     len(re.findall(r'class="coursekit-twin-animation"', source)), studios,
+                     len(re.findall(r'<div class="ck-twin"', source)))
 
 
 def _toc_docnames() -> list[str]:
@@ -241,6 +246,13 @@ def test_each_explorer_prints_its_starting_numbers(book_pdf: BookPdf) -> None:
             assert f"overshoot at most {state['overshoot_pct']:g} %" in line
         twins = re.findall(r"Printed at its first frame: t = 0 s", text)
         assert len(twins) == built.twins, built.docname
+        studios = re.findall(r"Printed at its starting compensator \(the plant above\): (.*?) In the HTML book", text)
+        assert len(studios) == len(built.studios), built.docname
+        for line, state in zip(studios, built.studios, strict=True):
+            shown = float(re.search(r"gain K = (-?[\d.e+-]+)", line).group(1))
+            assert shown == pytest.approx(state["compensator"]["gain"], rel=1e-5), line
+            assert f"sample time T = {1e3 * state['sample_time']:g} ms" in line, line
+        assert len(re.findall(r"Printed as it starts: .*? In the HTML book, change the law", text)) == built.twin_explorers
 
 
 @pytest.mark.browser
@@ -248,7 +260,7 @@ def test_no_explorer_control_is_printed(book_pdf: BookPdf, chromium: Any) -> Non
     """The texts of the explorers' controls, as the HTML book shows them, are not in the PDF
     (more often than the book's own prose has them)."""
     browser = chromium.require()
-    wanted = [b for b in book_pdf.built if b.explorers or b.twins]
+    wanted = [b for b in book_pdf.built if b.explorers or b.twins or b.studios]
     assert wanted
     page = browser.new_page()
     controls: set[str] = set()
@@ -257,21 +269,23 @@ def test_no_explorer_control_is_printed(book_pdf: BookPdf, chromium: Any) -> Non
             for built in wanted:
                 page.goto(base + f"{built.docname}.html")
                 page.wait_for_function("""() => [...document.querySelectorAll("div.ck-explorer")].every(
-                    (el) => el.coursekitExplorer && el.coursekitExplorer.result())""")
+                    (el) => el.coursekitExplorer && el.coursekitExplorer.result())
+                    && [...document.querySelectorAll("div.ck-studio")].every((el) => el.coursekitStudio?.result())""")
                 texts = page.evaluate("""() => [...document.querySelectorAll(
-                    ".ck-explorer button, .ck-explorer .ckx-lab, .coursekit-twin-animation button")]
+                    ".ck-explorer button, .ck-explorer .ckx-lab, .coursekit-twin-animation button, .ck-studio button")]
                     .map((e) => e.textContent.trim())""")
                 controls.update(_norm(t) for t in texts if len(t.strip()) >= 4)
     finally:
         page.close()
     assert {"Starting design", "Plant and version:"} <= controls, controls
     assert any("play" in c for c in controls), controls
+    assert {"Add a real zero", "Remove the selected root"} <= controls, controls   # the studio's
     prose = " ".join(b.text for b in book_pdf.built)
     printed = " ".join(book_pdf.pages)
     for text in sorted(controls):
         assert printed.count(text) <= prose.count(text), \
             f"{text!r}: {printed.count(text)} times in the PDF, {prose.count(text)} in the book's text"
-    for fallback in ("The root-locus explorer starts here", "could not start", "Show code cell source",
+    for fallback in ("The root-locus explorer starts here", "The design studio starts here", "could not start", "Show code cell source",
                      "Click to show", "Click to hide", "scroll sideways for more columns"):
         assert fallback not in printed
 

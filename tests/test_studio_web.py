@@ -537,7 +537,7 @@ def test_book_pages_mount_every_studio(chromium: Any, built_book: Any) -> None:
                 assert n == 1, rel
                 page.wait_for_function("() => document.querySelector('div.ck-studio[data-ck-mounted]')"
                                        " && !document.querySelector('.ck-studio-fallback')"
-                                       " && [...document.querySelectorAll('div.ck-studio *')].some((e) => e.coursekitStudio?.result())")
+                                       " && document.querySelector('div.ck-studio').coursekitStudio?.result()")
                 assert errors == [], errors
                 assert sum(u.endswith("/_static/coursekit-studio.js") for u in scripts) == 1
                 wide = page.evaluate("() => { const W = document.documentElement.clientWidth;"

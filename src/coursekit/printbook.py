@@ -199,7 +199,9 @@ _READY = """async () => {
 }"""
 
 _EXPLORERS_DRAWN = """() => [...document.querySelectorAll("div.ck-explorer")].every(
-  (el) => el.coursekitExplorer && el.coursekitExplorer.result())"""
+  (el) => el.coursekitExplorer && el.coursekitExplorer.result())
+  && [...document.querySelectorAll("div.ck-studio")].every((el) => el.coursekitStudio && el.coursekitStudio.result())
+  && [...document.querySelectorAll("div.ck-twin")].every((el) => el.coursekitTwin && el.coursekitTwin.result())"""
 
 #: Freezes the page for paper (see the module docstring); returns what it did.
 _FREEZE = r"""async () => {
@@ -220,6 +222,32 @@ _FREEZE = r"""async () => {
       `sample time T = ${num(state.sample_time * 1000)} ms; requirements: overshoot at most ${num(state.overshoot_pct)} %, ` +
       `settling time (2 %) at most ${num(state.settling_time)} s. In the HTML book, drag a zero or a pole to move it.`));
     explorers += 1;
+  }
+  const stills = (el, cls) => {
+    for (const canvas of el.querySelectorAll("canvas")) {
+      const img = document.createElement("img");
+      img.className = cls + " " + canvas.className;
+      img.src = canvas.toDataURL("image/png");
+      img.alt = canvas.getAttribute("aria-label") || "";
+      canvas.replaceWith(img);
+    }
+  };
+  let studios = 0, twinExplorers = 0;
+  for (const el of document.querySelectorAll("div.ck-studio")) {
+    const s = el.coursekitStudio.state(), c = s.compensator;
+    const root = ([re, im]) => im > 0 ? `${num(re)} ± j${num(im)}` : num(re);
+    stills(el, "cks-still");
+    el.append(line(`Printed at its starting compensator (the plant above): gain K = ${num(c.gain)}, ` +
+      `zeros at s = ${c.zeros.map(root).join(", ") || "none"}, poles at s = ${c.poles.map(root).join(", ") || "none"}, ` +
+      `sample time T = ${num(s.sample_time * 1000)} ms. In the HTML book, drag a zero, a pole or the Bode magnitude to move it.`));
+    studios += 1;
+  }
+  for (const el of document.querySelectorAll("div.ck-twin")) {
+    const verdict = el.querySelector(".ckt-verdict");
+    stills(el, "ckt-still");
+    el.append(line(`Printed as it starts: ${verdict ? verdict.textContent.trim() : ""} In the HTML book, change the law, ` +
+      `its gains, the micro-step mode or the push, and the twin runs again.`));
+    twinExplorers += 1;
   }
   for (const el of document.querySelectorAll("div.coursekit-twin-animation")) {
     const data = JSON.parse(document.getElementById(el.id + "-data").textContent);
@@ -244,7 +272,7 @@ _FREEZE = r"""async () => {
     }
   }
   if (formulas.length && window.MathJax && MathJax.typesetPromise) await MathJax.typesetPromise(formulas);
-  return { explorers, twins, formulas: formulas.length };
+  return { explorers, twins, studios, "twin explorers": twinExplorers, formulas: formulas.length };
 }"""
 
 

@@ -70,6 +70,15 @@ WIDGET_MIME = "application/vnd.jupyter.widget-view+json"
 
 _EXPLORER_LOADER = re.compile(r'<script type="module">\s*for \(const el of document\.querySelectorAll\('
                               r'"div\.ck-explorer.*?</script>', re.S)
+#: The book's other browser modules a deck inlines as it does the explorer's: (the embed's class,
+#: its loader script, the module, its mount function). Each module goes in a module script of its own,
+#: so their top-level names never meet.
+_EMBEDS = (("ck-studio", re.compile(r'<script type="module">\s*for \(const el of document\.querySelectorAll\('
+                                    r'"div\.ck-studio.*?</script>', re.S),
+            "coursekit.views.explorer_web.studio", "mountStudioStatic"),
+           ("ck-twin", re.compile(r'<script type="module">\s*for \(const el of document\.querySelectorAll\('
+                                  r'"div\.ck-twin.*?</script>', re.S),
+            "coursekit.views.twin_web", "mountStatic"))
 
 
 # ------------------------------------------------------------------ one deck's notebook
@@ -80,8 +89,9 @@ def _size(output: Any) -> int:
     if {"image/png", "image/svg+xml", "image/jpeg"} & set(data):
         return FIGURE
     text = "".join(data.get("text/html", "")) or "".join(data.get("text/markdown", ""))
-    if "ck-explorer" in text or "<svg" in text:     # the root-locus explorer, the twin's animation
-        return SLIDE_BUDGET if "ck-explorer" in text else FIGURE
+    if any(k in text for k in ("ck-explorer", "ck-studio", "ck-twin")) or "<svg" in text:
+        # the root-locus explorer, the design studio, the twin explorer: a slide each; the twin's animation
+        return SLIDE_BUDGET if any(k in text for k in ("ck-explorer", "ck-studio", "ck-twin")) else FIGURE
     if text:
         return min(2 * FIGURE, 200 + LINE * (text.count("<tr") + text.count("\n|")) // 2 + len(text) // 20)
     return LINE * "".join(output.get("text", data.get("text/plain", ""))).count("\n")
@@ -233,6 +243,15 @@ def build_deck(root: Path, rel: str, out: Path, ctx: Context | None = None) -> D
             '  el.dataset.ckMounted = "1"; mountStatic(el);\n'
             '  el.querySelector(".ck-explorer-fallback")?.remove();\n}\n')
         body = _EXPLORER_LOADER.sub("", body).replace("</body>", f'<script type="module">\n{module}</script>\n</body>', 1)
+    for cls, loader, module_name, mount in _EMBEDS:   # the studio and the twin explorer, inlined the same way
+        if loader.search(body):
+            import importlib
+
+            module = importlib.import_module(module_name).bundle() + (
+                f'\nfor (const el of document.querySelectorAll("div.{cls}:not([data-ck-mounted])")) {{\n'
+                f'  el.dataset.ckMounted = "1"; {mount}(el);\n'
+                f'  el.querySelector(".{cls}-fallback")?.remove();\n}}\n')
+            body = loader.sub("", body).replace("</body>", f'<script type="module">\n{module}</script>\n</body>', 1)
     raw = leftover_myst(html.unescape(re.sub(r"<script.*?</script>|<style.*?</style>|<[^>]+>", "\n", body, flags=re.S)))
     if raw:
         raise ValueError(f"{rel}: raw MyST would reach the slides: {raw}")
