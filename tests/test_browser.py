@@ -18,9 +18,10 @@ the test loads the page from a local HTTP server and fails if
 * the page weighs too much: every byte it loads, shared assets included (theme,
   MathJax, the explorer's module, fonts), over 5 MB, either as transferred (the test
   server compresses text like a static web host) or as decoded on disk; the explorer page
-  (``notebooks/05_root_locus_design.html``) over 3 MB transferred, or over 3 MB of its
-  own (its HTML and the files outside ``_static/`` it loads), or without the explorer's
-  module (``_static/coursekit-explorer.js``, shipped once per site).
+  (``notebooks/05_root_locus_design.html``), chapter 7's twin explorer page and the design studio's
+  pages (chapters 10 and 12, :data:`INTERACTIVE_PAGES`) over 3 MB transferred, or over 3 MB of their
+  own (the HTML and the files outside ``_static/`` it loads), or without their module
+  (``_static/coursekit-explorer.js``, ``coursekit-twin.js``, ``coursekit-studio.js``, shipped once per site).
 
 Each page's weight is recorded, and ``tests/conftest.py`` prints the table at the end
 of the run.
@@ -85,6 +86,12 @@ pytestmark = pytest.mark.browser
 #: Budgets in bytes (issue 14): every page, all it loads; the explorer page.
 PAGE_BUDGET_BYTES = 5_000_000
 EXPLORER_PAGE = "notebooks/05_root_locus_design.html"
+#: Every page with a browser module, and the module it must load (each held to the explorer page's budgets):
+#: chapter 5's explorer, chapter 7's twin explorer, the design studio of chapters 10 and 12.
+INTERACTIVE_PAGES = {EXPLORER_PAGE: "_static/coursekit-explorer.js",
+                     "notebooks/07_firmware_twin.html": "_static/coursekit-twin.js",
+                     "notebooks/10_balancing.html": "_static/coursekit-studio.js",
+                     "notebooks/12_propeller_tuning.html": "_static/coursekit-studio.js"}
 EXPLORER_BUDGET_BYTES = 3_000_000
 EXPLORER_OWN_BUDGET_BYTES = 3_000_000
 EXPLORER_MODULE = "_static/coursekit-explorer.js"
@@ -260,15 +267,16 @@ def _check_weight(report: PageReport) -> None:
     if w["transferred"] > PAGE_BUDGET_BYTES or w["decoded"] > PAGE_BUDGET_BYTES:
         report.add("weight", f"the page loads {mb(w['transferred'])} transferred, {mb(w['decoded'])} "
                              f"decoded, over the {mb(PAGE_BUDGET_BYTES)} budget (largest: {largest})")
-    if report.rel == EXPLORER_PAGE:
+    if report.rel in INTERACTIVE_PAGES:
+        module = INTERACTIVE_PAGES[report.rel]
         if w["transferred"] > EXPLORER_BUDGET_BYTES:
-            report.add("weight", f"the explorer page loads {mb(w['transferred'])} transferred, over "
+            report.add("weight", f"the interactive page loads {mb(w['transferred'])} transferred, over "
                                  f"its {mb(EXPLORER_BUDGET_BYTES)} budget (largest: {largest})")
         if w["own_decoded"] > EXPLORER_OWN_BUDGET_BYTES:
-            report.add("weight", f"the explorer page's own files are {mb(w['own_decoded'])}, over "
+            report.add("weight", f"the interactive page's own files are {mb(w['own_decoded'])}, over "
                                  f"{mb(EXPLORER_OWN_BUDGET_BYTES)}")
-        if EXPLORER_MODULE not in report.resources:
-            report.add("weight", f"the explorer page did not load {EXPLORER_MODULE} "
+        if module not in report.resources:
+            report.add("weight", f"the interactive page did not load {module} "
                                  f"({mb(w['transferred'])} transferred in {w['requests']} requests)")
 
 
