@@ -548,3 +548,32 @@ def test_book_pages_mount_every_studio(chromium: Any, built_book: Any) -> None:
                 SCREENSHOTS.mkdir(parents=True, exist_ok=True)
                 el.screenshot(path=str(SCREENSHOTS / f"studio-{rel.split('/')[1][:2]}-book-{width}.png"))
                 ctx.close()
+
+
+_PIXEL = """([panel, x, y]) => { const c = window.harness.el.coursekitStudio.canvases[panel];
+  const d = window.devicePixelRatio || 1, p = c.getContext('2d').getImageData(Math.round(x * d), Math.round(y * d), 1, 1).data;
+  return [p[0], p[1], p[2]]; }"""
+
+
+@pytest.mark.browser
+def test_the_requirements_are_drawn_in_the_nyquist_and_step_views(open_page: Any) -> None:
+    """The phase-margin requirement's arc on the unit circle, and the step's overshoot ceiling, are
+    on the canvases where the frames say, and go when the bound is taken away."""
+    page = open_page()
+    pm = _api(page, "api.state().requirements.pm_min_deg")
+    a = math.pi - math.radians(pm) / 2                      # half-way along the arc, off -1
+    xy = _api(page, f"api.frames().nyquist.toPx([{math.cos(a)}, {math.sin(a)}])")
+    r, g, b = page.evaluate(_PIXEL, ["nyquist", xy[0], xy[1]])
+    assert r > g + 10 and r > b + 10, (r, g, b)                # the requirement's red (its arc and wedge)
+    box = page.locator("input[id$='-pm_min_deg']")
+    box.fill("")                                              # no phase-margin bound
+    page.wait_for_function("window.harness.el.coursekitStudio.state().requirements.pm_min_deg === null")
+    _settle(page)
+    page.wait_for_function("!window.harness.el.coursekitStudio.result().checks.some((c) => c.name === 'phase margin')")
+    xy = _api(page, f"api.frames().nyquist.toPx([{math.cos(a)}, {math.sin(a)}])")
+    r, g, b = page.evaluate(_PIXEL, ["nyquist", xy[0], xy[1]])
+    assert abs(r - g) <= 10 and abs(r - b) <= 10, (r, g, b)     # no red there without the bound
+    f = _api(page, "(() => { const f = api.frames().step; return {x: (f.L + f.w - f.R) / 2, y: f.ceiling_y - 4, T: f.T}; })()")
+    if f["y"] > f["T"] + 2:                                   # just above the ceiling: outside the envelope
+        r, g, b = page.evaluate(_PIXEL, ["step", f["x"], f["y"]])
+        assert r > g and r > b, (r, g, b)

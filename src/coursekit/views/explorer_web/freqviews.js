@@ -15,7 +15,9 @@
 //   criterion written on the plot ("P = 1, N = -1, Z = N + P = 0: stable", or why it is
 //   undefined). Linear axes when the curve stays within FV_LINEAR_MAX of the origin, else a
 //   compressed radius (|L| kept up to 1, 1 + log10 |L| beyond: rings at 10, 100, ...). Returns
-//   {view, frame} (frame.toPx([re, im]) -> [x, y], the plot rectangle, label and marker boxes);
+//   {view, frame} (frame.toPx([re, im]) -> [x, y], the plot rectangle, label and marker boxes); with
+//   req (the studio's requirements) the arc of the unit circle within pm_min_deg of -1, where a gain
+//   crossover would miss the phase-margin requirement, is shaded;
 // - bodeView(bode, margins), nyquistView(nyq): the axes each result wants (pure, for the tests).
 
 import { fmt } from "./numerics.js";
@@ -302,7 +304,7 @@ function fvAxesLabel(v, mode) { // a tick of the compressed plot names the |L| i
   return tickLabel(Math.sign(v) * Math.pow(10, Math.abs(v) - 1));
 }
 
-export function drawNyquistPanel(canvas, nyq, view) {
+export function drawNyquistPanel(canvas, nyq, view, req = null) {
   const [ctx, w, h] = setupCanvas(canvas);
   const want = nyquistView(nyq);
   if (!view || view.mode !== want.mode || want.x0 < view.x0 || want.x1 > view.x1 || want.y1 > view.y1) view = want;
@@ -344,6 +346,15 @@ export function drawNyquistPanel(canvas, nyq, view) {
   ctx.beginPath(); ctx.moveTo(X(0), rect.y0); ctx.lineTo(X(0), rect.y1); ctx.moveTo(rect.x0, Y(0)); ctx.lineTo(rect.x1, Y(0)); ctx.stroke();
   // the unit circle, and the rings of the compressed radius
   ctx.setLineDash([4, 3]); ctx.beginPath(); ctx.arc(X(0), Y(0), 1 / s, 0, 2 * Math.PI); ctx.stroke(); ctx.setLineDash([]);
+  // the phase-margin requirement: where the curve may not cross the unit circle (within pm_min_deg of -1)
+  if (req && fvOk(req.pm_min_deg) && req.pm_min_deg > 0) {
+    const pm = req.pm_min_deg * Math.PI / 180;
+    ctx.fillStyle = "rgba(214,39,40,0.10)";
+    ctx.beginPath(); ctx.moveTo(X(0), Y(0)); ctx.arc(X(0), Y(0), 1 / s, Math.PI - pm, Math.PI + pm); ctx.closePath(); ctx.fill();
+    ctx.strokeStyle = "rgba(214,39,40,0.8)"; ctx.lineWidth = 3;
+    ctx.beginPath(); ctx.arc(X(0), Y(0), 1 / s, Math.PI - pm, Math.PI + pm); ctx.stroke();
+    ctx.lineWidth = 1; ctx.strokeStyle = COLORS.axis;
+  }
   if (view.mode === "log") {
     ctx.strokeStyle = "#eeeeee";
     for (let k = 2; k <= 1 + Math.log10(FV_LOG_CAP); k++) { ctx.beginPath(); ctx.arc(X(0), Y(0), k / s, 0, 2 * Math.PI); ctx.stroke(); }

@@ -134,7 +134,7 @@ export function mountStudio(el, model) {
   root.append(stEl("div", { class: "cks-panels" },
     panel("Root locus: drag a compensator zero or pole, or a closed-loop pole (the gain)", [[COLORS.pd, "compensator zero ●"], [COLORS.pi, "compensator pole ⊗"], [COLORS.cl, "closed-loop poles ■"], [COLORS.pole, "plant poles × and zeros ○"], ["rgba(46,160,67,0.45)", "requirement region"]], locusCanvas),
     panel("Bode plot of the loop: drag the magnitude up or down (the gain)", [["#1f77b4", "magnitude and phase"], ["rgba(46,160,67,0.45)", "phase-margin and crossover requirements"]], bodeCanvas),
-    panel("Nyquist plot of the loop, with −1 and the count", [["#1f77b4", "ω from 0 up"], ["#d62728", "−1"]], nyqCanvas),
+    panel("Nyquist plot of the loop, with −1 and the count", [["#1f77b4", "ω from 0 up"], ["#d62728", "−1"], ["rgba(214,39,40,0.5)", "no crossing here (phase-margin requirement)"]], nyqCanvas),
     panel("Closed-loop response to a unit reference step", [[COLORS.step, "continuous"], [COLORS.sampled, "sampled (ZOH)"], ["rgba(214,39,40,0.35)", "outside the requirement"]], stepCanvas)));
 
   // --- the fields
@@ -237,7 +237,7 @@ export function mountStudio(el, model) {
       if (res.bode) {
         out = drawBodePanel(bodeCanvas, res.bode, res.margins, req, drag && drag.kind === "bode" ? views.bode : null);
         views.bode = out.view; frames.bode = out.frame;
-        out = drawNyquistPanel(nyqCanvas, res.nyquist, null); views.nyquist = out.view; frames.nyquist = out.frame;
+        out = drawNyquistPanel(nyqCanvas, res.nyquist, null, req); views.nyquist = out.view; frames.nyquist = out.frame;
       }
       describe(res);
     } catch (err) {
