@@ -263,6 +263,17 @@ class _QuietHandler(SimpleHTTPRequestHandler):
         return io.BytesIO(body)
 
 
+def missing_browser(reason: str) -> None:
+    """Skip a browser test that cannot run here (no Chromium, no playwright), or fail it under CI.
+
+    The browser test files call this when the ``chromium`` fixture reports what is missing, so a
+    machine without a browser skips them and CI, which must run them, fails loudly instead.
+    """
+    if os.environ.get("CI"):
+        pytest.fail(f"{reason} (CI is set, so this is a failure, not a skip)", pytrace=False)
+    pytest.skip(reason)
+
+
 @contextlib.contextmanager
 def serve_directory(directory: Path, name: str = "book-http") -> Iterator[str]:
     """Serve ``directory`` on 127.0.0.1 (a free port) in a thread; yields the base URL."""

@@ -19,7 +19,6 @@ the source folder, checked against the Python twin on every function, with mutan
 from __future__ import annotations
 
 import math
-import os
 import re
 from pathlib import Path
 from typing import Any
@@ -29,7 +28,7 @@ import numpy as np
 import pytest
 import scipy.signal
 
-from conftest import serve_directory  # tests/conftest.py
+from conftest import serve_directory, missing_browser as _missing  # tests/conftest.py
 from coursekit.design import compensator as cm
 from coursekit.design.compensator import Compensator
 from coursekit.design.leadlag import LeadLag
@@ -441,10 +440,6 @@ def test_the_module_bundles_with_the_explorer_s_and_has_a_header(tmp_path: Path)
 
 # =========================================================================== the browser
 
-def _missing(reason: str) -> None:
-    if os.environ.get("CI"):
-        pytest.fail(f"{reason} (CI is set, so this is a failure, not a skip)", pytrace=False)
-    pytest.skip(reason)
 
 
 @pytest.fixture(scope="module")

@@ -30,7 +30,6 @@ text, and checked against Python:
 from __future__ import annotations
 
 import math
-import os
 import re
 from pathlib import Path
 from typing import Any
@@ -40,7 +39,7 @@ import numpy as np
 import pytest
 import scipy.linalg
 
-from conftest import serve_directory  # tests/conftest.py
+from conftest import serve_directory, missing_browser as _missing  # tests/conftest.py
 from coursekit import metrics, sphinx_offline
 from coursekit.design import rootlocus, specs
 from coursekit.views import explorer_web as ew
@@ -189,10 +188,6 @@ def test_a_clean_set_bundles_in_order(tmp_path: Path) -> None:
 # =========================================================================== the browser
 
 
-def _missing(reason: str) -> None:
-    if os.environ.get("CI"):
-        pytest.fail(f"{reason} (CI is set, so this is a failure, not a skip)", pytrace=False)
-    pytest.skip(reason)
 
 
 @pytest.fixture(scope="module")

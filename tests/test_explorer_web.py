@@ -44,7 +44,6 @@ from __future__ import annotations
 
 import json
 import math
-import os
 import shutil
 from pathlib import Path
 from typing import Any
@@ -52,7 +51,7 @@ from typing import Any
 import numpy as np
 import pytest
 
-from conftest import serve_directory  # tests/conftest.py
+from conftest import serve_directory, missing_browser as _missing  # tests/conftest.py
 from coursekit.design import explorer
 from coursekit.numerics import siso_polynomials
 from coursekit.sim.poles import loop_poles
@@ -325,10 +324,6 @@ COMPUTE_JS = """([plant, positions]) => positions.map((p) => {
 })"""
 
 
-def _missing(reason: str) -> None:
-    if os.environ.get("CI"):
-        pytest.fail(f"{reason} (CI is set, so this is a failure, not a skip)", pytrace=False)
-    pytest.skip(reason)
 
 
 @pytest.fixture(scope="module")

@@ -9,7 +9,6 @@ poppler-utils the tests skip, except under ``CI``, where that is a failure.
 from __future__ import annotations
 
 import json
-import os
 import re
 import shutil
 import subprocess
@@ -20,7 +19,7 @@ from typing import Any
 
 import pytest
 import yaml
-from conftest import serve_directory  # tests/conftest.py
+from conftest import serve_directory, missing_browser as _missing  # tests/conftest.py
 
 from coursekit import printbook
 
@@ -30,10 +29,6 @@ POPPLER = ("pdfinfo", "pdftotext", "pdfimages", "pdfunite")
 RAW_MARKUP = ("{glue", "{doc}", "{ref}", "{numref}", "{eq}", "```{", "$$", "\\frac", "\\begin{", "\\(", "\\[")
 
 
-def _missing(reason: str) -> None:
-    if os.environ.get("CI"):
-        pytest.fail(f"{reason} (CI is set, so this is a failure, not a skip)", pytrace=False)
-    pytest.skip(reason)
 
 
 def _norm(text: str) -> str:

@@ -22,7 +22,6 @@ gain margin dropped, the detours to the left) fail the same comparison. Both pan
 from __future__ import annotations
 
 import math
-import os
 import warnings
 from pathlib import Path
 from typing import Any
@@ -31,7 +30,7 @@ import control
 import numpy as np
 import pytest
 
-from conftest import serve_directory  # tests/conftest.py
+from conftest import serve_directory, missing_browser as _missing  # tests/conftest.py
 from coursekit.design import frequency as fr
 from coursekit.views import explorer_web as ew
 
@@ -202,10 +201,6 @@ def test_bad_loops_raise_naming_the_parameter(loop: Any, words: str) -> None:
 # =========================================================================== the browser
 
 
-def _missing(reason: str) -> None:
-    if os.environ.get("CI"):
-        pytest.fail(f"{reason} (CI is set, so this is a failure, not a skip)", pytrace=False)
-    pytest.skip(reason)
 
 
 @pytest.fixture(scope="module")

@@ -27,7 +27,6 @@ from __future__ import annotations
 
 import json
 import math
-import os
 from pathlib import Path
 from typing import Any
 
@@ -35,7 +34,7 @@ import control
 import numpy as np
 import pytest
 
-from conftest import serve_directory  # tests/conftest.py
+from conftest import serve_directory, missing_browser as _missing  # tests/conftest.py
 from coursekit.design.compensator import Compensator
 from coursekit.views.explorer_web import studio
 from coursekit.views.explorer_web import plant_by_id
@@ -269,10 +268,6 @@ COMPUTE_JS = """([plant, states]) => states.map((s) => {
 })"""
 
 
-def _missing(reason: str) -> None:
-    if os.environ.get("CI"):
-        pytest.fail(f"{reason} (CI is set, so this is a failure, not a skip)", pytrace=False)
-    pytest.skip(reason)
 
 
 @pytest.fixture(scope="module")

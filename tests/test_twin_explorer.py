@@ -37,6 +37,7 @@ from coursekit.sim import twin
 from coursekit.views import live, twin_web
 from coursekit.views import twin_web_widget as tww
 from coursekit.views.twin_web import state as ts
+from conftest import missing_browser as _missing  # tests/conftest.py
 
 ROOT = Path(__file__).resolve().parent.parent
 TIMEOUT_MS = 60_000
@@ -239,12 +240,6 @@ def test_sphinx_offline_writes_every_bundle(tmp_path: Path) -> None:
 _API = "document.querySelector('div.ck-twin').coursekitTwin"
 
 
-def _missing(reason: str) -> None:
-    import os
-
-    if os.environ.get("CI"):
-        pytest.fail(f"{reason} (CI is set, so this is a failure, not a skip)", pytrace=False)
-    pytest.skip(reason)
 
 
 @pytest.fixture(scope="module")

@@ -44,14 +44,13 @@ browser tests are skipped, except when the ``CI`` environment variable is set (a
 from __future__ import annotations
 
 import json
-import os
 import re
 from typing import Any
 
 import numpy as np
 import pytest
 
-from conftest import serve_directory  # tests/conftest.py
+from conftest import serve_directory, missing_browser as _missing  # tests/conftest.py
 from coursekit.sim import twin
 from coursekit.sim.firmware import FirmwareOptions
 from coursekit.sim.imu import ImuModel
@@ -258,10 +257,6 @@ RUN_JS = """async ([mod, configs]) => {
 }"""
 
 
-def _missing(reason: str) -> None:
-    if os.environ.get("CI"):
-        pytest.fail(f"{reason} (CI is set, so this is a failure, not a skip)", pytrace=False)
-    pytest.skip(reason)
 
 
 #: Mutants of twin.js: (name, pattern, replacement, the scenarios they are run on: a word of their

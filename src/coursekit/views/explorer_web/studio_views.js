@@ -13,7 +13,7 @@
 //   on). Returns {view, frame}.
 
 import { cabs, isFiniteC } from "./numerics.js";
-import { COLORS, locusView, setupCanvas, frame, marker, clip } from "./views.js";
+import { COLORS, locusView, setupCanvas, frame, marker, clip, drawRegion, drawBranches } from "./views.js";
 
 const HANDLE_R = 7;           // a compensator handle's radius (px)
 const MATCH_RTOL = 1e-6;      // an open-loop zero this close to a compensator zero is that zero
@@ -50,25 +50,8 @@ export function drawStudioLocus(canvas, res, view, dragging, selected = null) {
   ctx.beginPath(); ctx.rect(f.L, f.T, w - f.L - f.R, h - f.T - f.B); ctx.clip();
   ctx.strokeStyle = COLORS.axis; ctx.lineWidth = 1;
   ctx.beginPath(); ctx.moveTo(X(0), f.T); ctx.lineTo(X(0), h - f.B); ctx.moveTo(f.L, Y(0)); ctx.lineTo(w - f.R, Y(0)); ctx.stroke();
-  const slope = Math.tan(Math.acos(Math.min(Math.max(res.zeta_min, 0), 1)));
-  const xs = res.sigma_max, xl = Math.min(view.x0 - 10 * (view.x1 - view.x0), xs);
-  ctx.fillStyle = COLORS.region;
-  ctx.beginPath();
-  ctx.moveTo(X(xs), Y(slope * Math.abs(xs))); ctx.lineTo(X(xl), Y(slope * Math.abs(xl)));
-  ctx.lineTo(X(xl), Y(-slope * Math.abs(xl))); ctx.lineTo(X(xs), Y(-slope * Math.abs(xs))); ctx.closePath(); ctx.fill();
-  const diag = Math.hypot(w, h);
-  res.locus.branches.forEach((br, j) => {
-    ctx.strokeStyle = COLORS.branch[j % COLORS.branch.length]; ctx.lineWidth = 1.6;
-    ctx.beginPath();
-    let pen = false, px = 0, py = 0;
-    for (const z of br) {
-      if (!isFiniteC(z)) { pen = false; continue; }
-      const x = clip(X(z[0])), y = clip(Y(z[1]));
-      if (pen && Math.hypot(x - px, y - py) < 0.75 * diag) ctx.lineTo(x, y); else ctx.moveTo(x, y);
-      pen = true; px = x; py = y;
-    }
-    ctx.stroke();
-  });
+  drawRegion(ctx, f, view, res.zeta_min, res.sigma_max);
+  drawBranches(ctx, f, res.locus.branches, Math.hypot(w, h));
   // the plant's own poles and zeros: the open loop's without the compensator's
   const plantPoles = [...res.open_loop_poles], plantZeros = [...res.open_loop_zeros];
   for (const p of res.compensator_poles) stMatchOut(plantPoles, p);

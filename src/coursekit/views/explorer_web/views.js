@@ -119,6 +119,34 @@ export function locusView(res) {
 
 // ------------------------------------------------------------------ the locus panel
 
+// the requirement region of the s-plane: Re <= sigmaMax and damping >= zetaMin (f: a frame's maps)
+export function drawRegion(ctx, f, view, zetaMin, sigmaMax) {
+  const { X, Y } = f;
+  const slope = Math.tan(Math.acos(Math.min(Math.max(zetaMin, 0), 1)));
+  const xs = sigmaMax, xl = Math.min(view.x0 - 10 * (view.x1 - view.x0), xs);
+  ctx.fillStyle = COLORS.region;
+  ctx.beginPath();
+  ctx.moveTo(X(xs), Y(slope * Math.abs(xs))); ctx.lineTo(X(xl), Y(slope * Math.abs(xl)));
+  ctx.lineTo(X(xl), Y(-slope * Math.abs(xl))); ctx.lineTo(X(xs), Y(-slope * Math.abs(xs))); ctx.closePath(); ctx.fill();
+}
+
+// the locus's branches (a segment longer than diag px is a pass through infinity: not drawn)
+export function drawBranches(ctx, f, branches, diag) {
+  const { X, Y } = f;
+  branches.forEach((br, j) => {
+    ctx.strokeStyle = COLORS.branch[j % COLORS.branch.length]; ctx.lineWidth = 1.6;
+    ctx.beginPath();
+    let pen = false, px = 0, py = 0;
+    for (const z of br) {
+      if (!isFiniteC(z)) { pen = false; continue; }
+      const x = clip(X(z[0])), y = clip(Y(z[1]));
+      if (pen && Math.hypot(x - px, y - py) < 0.75 * diag) ctx.lineTo(x, y); else ctx.moveTo(x, y);
+      pen = true; px = x; py = y;
+    }
+    ctx.stroke();
+  });
+}
+
 export function drawLocusPanel(canvas, res, view, dragging) {
   const [ctx, w, h2] = setupCanvas(canvas);
   const want = locusView(res);
@@ -136,27 +164,8 @@ export function drawLocusPanel(canvas, res, view, dragging) {
   ctx.beginPath(); ctx.rect(f.L, f.T, w - f.L - f.R, h2 - f.T - f.B); ctx.clip();
   ctx.strokeStyle = COLORS.axis; ctx.lineWidth = 1;
   ctx.beginPath(); ctx.moveTo(X(0), f.T); ctx.lineTo(X(0), h2 - f.B); ctx.moveTo(f.L, Y(0)); ctx.lineTo(w - f.R, Y(0)); ctx.stroke();
-  // the requirement region: Re <= sigma_max and damping >= zeta_min
-  const slope = Math.tan(Math.acos(Math.min(Math.max(res.zeta_min, 0), 1)));
-  const xs = res.sigma_max, xl = Math.min(view.x0 - 10 * (view.x1 - view.x0), xs);
-  ctx.fillStyle = COLORS.region;
-  ctx.beginPath();
-  ctx.moveTo(X(xs), Y(slope * Math.abs(xs))); ctx.lineTo(X(xl), Y(slope * Math.abs(xl)));
-  ctx.lineTo(X(xl), Y(-slope * Math.abs(xl))); ctx.lineTo(X(xs), Y(-slope * Math.abs(xs))); ctx.closePath(); ctx.fill();
-  // the branches (a segment longer than the plot is a pass through infinity: not drawn)
-  const diag = Math.hypot(w, h2);
-  res.locus.branches.forEach((br, j) => {
-    ctx.strokeStyle = COLORS.branch[j % COLORS.branch.length]; ctx.lineWidth = 1.6;
-    ctx.beginPath();
-    let pen = false, px = 0, py = 0;
-    for (const z of br) {
-      if (!isFiniteC(z)) { pen = false; continue; }
-      const x = clip(X(z[0])), y = clip(Y(z[1]));
-      if (pen && Math.hypot(x - px, y - py) < 0.75 * diag) ctx.lineTo(x, y); else ctx.moveTo(x, y);
-      pen = true; px = x; py = y;
-    }
-    ctx.stroke();
-  });
+  drawRegion(ctx, f, view, res.zeta_min, res.sigma_max);
+  drawBranches(ctx, f, res.locus.branches, Math.hypot(w, h2));
   const pidZeros = [[-res.pd_zero, 0], [-res.pi_zero, 0]];
   const plantZeros = [...res.open_loop_zeros];
   for (const pz of pidZeros) { // the PID zeros are drawn as handles; the others as circles
