@@ -362,12 +362,21 @@ export function drawNyquistPanel(canvas, nyq, view, req = null) {
   // the curve: w < 0 dashed, w > 0 solid, the detours' images in their own colour
   const px = nyq.curve.map(toPx);
   const half = nyq.upper;
-  const segs = (from, to, dashed) => {
-    for (let i = from + 1; i < to; i++) {
-      const det = nyq.detour[i] && nyq.detour[i - 1];
+  const segs = (from, to, dashed) => { // one path for each run of segments drawn alike (detour or not)
+    let i = from + 1;
+    while (i < to) {
+      const det = !!(nyq.detour[i] && nyq.detour[i - 1]);
       ctx.strokeStyle = det ? COLORS.sampled : (dashed ? "rgba(31,119,180,0.55)" : COLORS.step);
       ctx.lineWidth = det ? 2.2 : 1.8; ctx.setLineDash(dashed && !det ? [5, 4] : []);
-      ctx.beginPath(); ctx.moveTo(clip(px[i - 1][0]), clip(px[i - 1][1])); ctx.lineTo(clip(px[i][0]), clip(px[i][1])); ctx.stroke();
+      let lx = clip(px[i - 1][0]), ly = clip(px[i - 1][1]);
+      ctx.beginPath(); ctx.moveTo(lx, ly);
+      while (i < to && !!(nyq.detour[i] && nyq.detour[i - 1]) === det) {
+        const x = clip(px[i][0]), y = clip(px[i][1]);
+        // a point within half a pixel of the last one drawn adds nothing to the line (the run's last always goes in)
+        if (Math.abs(x - lx) + Math.abs(y - ly) >= 0.5 || i + 1 >= to) { ctx.lineTo(x, y); lx = x; ly = y; }
+        i++;
+      }
+      ctx.stroke();
     }
     ctx.setLineDash([]);
   };

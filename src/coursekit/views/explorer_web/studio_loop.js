@@ -19,8 +19,10 @@ import { sortedLocus, gainForPoint, sampledLoop, designPole, overshootText, FINA
 import { checkCompensator, compensatorTf, compensatorRoots, compensatorProblems, asPid, tustinCompensator } from "./compensator.js";
 import { frequencyGrid, freqResp, loopMargins, nyquistCount } from "./frequency.js";
 
-const STUDIO_GAINS = 160;     // points of the locus's gain grid (the explorer's 240 for its PID; 160 keeps
-                              // a loop of order 10 within a frame, and the refinement puts them where the roots move)
+const STUDIO_GAINS = 160;     // points of the locus's gain grid up to order 4 (the explorer's 240 for its PID)
+const STUDIO_GAINS_MIN = 100; // ... scaled down as 1/order beyond it, to this at the least (order 7 and up): a
+                              // root solve costs about the order squared, and the refinement puts the points
+                              // where the roots move
 const STUDIO_EXACT_MATCH = 4; // branches matched by every permutation; more, nearest-first (loop.js's matchRow)
 const STUDIO_SAMPLES = 401;   // points of the continuous step response (loop.js's N_SAMPLES)
 const STUDIO_BODE_POINTS = 300;
@@ -165,9 +167,11 @@ export function studioCompute(plant, state) {
   if (!(Number.isFinite(kRef) && kRef > 0)) kRef = K !== 0 ? Math.abs(K) : 1;
   let scale = 1;
   for (const z of [...olPoles, ...olZeros, pole]) if (isFiniteC(z)) scale = Math.max(scale, cabs(z));
-  const locus = sortedLocus(loopNum, loopDen, gainSign, kRef, STUDIO_GAINS, scale, STUDIO_EXACT_MATCH);
+  const order = loopDen.length - 1;
+  const nGains = Math.max(STUDIO_GAINS_MIN, Math.round(STUDIO_GAINS * 4 / Math.max(4, order)));
+  const locus = sortedLocus(loopNum, loopDen, gainSign, kRef, nGains, scale, STUDIO_EXACT_MATCH);
   const branches = [];
-  for (let j = 0; j < loopDen.length - 1; j++) branches.push(locus.rows.map((row) => row[j]));
+  for (let j = 0; j < order; j++) branches.push(locus.rows.map((row) => row[j]));
 
   // the closed loop at K
   const clAll = characteristicRoots(polyAddScaled(loopDen, K, loopNum));

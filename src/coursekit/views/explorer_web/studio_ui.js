@@ -212,9 +212,15 @@ export function mountStudio(el, model) {
     message.className = `cks-msg ${text ? "cks-error" : ""}`;
     if (text !== lastMessage) { lastMessage = text; model.set("message", text); model.save_changes(); }
   }
+  let shownLists = "";
   function describe(res) {
-    checksList.replaceChildren(...res.checks.map((c) => stEl("li", { class: c.holds === true ? "cks-ok" : c.holds === false ? "cks-bad" : "cks-na", text: c.text })));
-    flagList.replaceChildren(...res.flags.map((t) => stEl("li", { text: t })));
+    const lists = JSON.stringify([res.checks, res.flags]);
+    if (lists !== shownLists) { // the lists change less often than the numbers drawn: rebuild them only then
+      shownLists = lists;
+      checksList.replaceChildren(...res.checks.map((c) => stEl("li", { class: c.holds === true ? "cks-ok" : c.holds === false ? "cks-bad" : "cks-na", text: c.text })));
+      flagList.replaceChildren(...res.flags.map((t) => stEl("li", { text: t })));
+    }
+    if (drag) return;   // the canvases' descriptions are written when the drag ends (its last render)
     const cl = res.closed_loop_poles.filter(isFiniteC).map(fmtC).join(", ");
     const m = res.margins, n = res.nyquist;
     locusCanvas.setAttribute("aria-label", `Root locus of ${plant.label} with the compensator of ${res.compensator.zeros.length} zero entries and ${res.compensator.poles.length} pole entries at gain ${fmt(res.gain)}; closed-loop poles ${cl}.`);
