@@ -128,6 +128,9 @@ def _significant_digits(token: str) -> int:
     return len(mantissa.replace(".", "").lstrip("0"))
 
 
+_SCRIPT = re.compile(r"<(script|style)\b.*?</\1>", re.S | re.I)
+
+
 def printed_numbers(chapter: int) -> list[float]:
     """Every number of three or more significant digits a reader of the chapter sees outside the
     exercises' solutions: markdown, shown code, outputs, and glued values used outside a solution."""
@@ -152,7 +155,10 @@ def printed_numbers(chapter: int) -> list[float]:
                 texts.append("".join(out["text"]))
             for kind, value in out.get("data", {}).items():
                 if "text/" in kind:
-                    texts.append("".join(value) if isinstance(value, list) else value)
+                    text = "".join(value) if isinstance(value, list) else value
+                    if kind == "text/html":   # a script's data (an explorer's JSON) is not read by the reader
+                        text = _SCRIPT.sub(" ", text)
+                    texts.append(text)
     return [float(t) for text in texts for t in _NUMBER.findall(text) if _significant_digits(t) >= 3]
 
 

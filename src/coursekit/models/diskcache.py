@@ -85,7 +85,8 @@ def _module_file(name: str) -> Path | None:
     return None
 
 
-def _imported_modules(path: Path, module: str) -> set[str]:
+@functools.lru_cache(maxsize=None)
+def _imported_modules(path: Path, module: str) -> frozenset[str]:
     """The coursekit modules ``path`` (the file of ``module``) imports, anywhere in it."""
     package = module if path.name == "__init__.py" else module.rpartition(".")[0]
     names: set[str] = set()
@@ -102,7 +103,7 @@ def _imported_modules(path: Path, module: str) -> set[str]:
             names.add(name)
             # ``from coursekit import params`` imports the module coursekit.params
             names.update(f"{name}.{alias.name}" for alias in node.names)
-    return {n for n in names if n == _PACKAGE or n.startswith(_PACKAGE + ".")}
+    return frozenset(n for n in names if n == _PACKAGE or n.startswith(_PACKAGE + "."))
 
 
 @functools.lru_cache(maxsize=None)
@@ -137,12 +138,13 @@ def _versions() -> str:
 
 
 # ----------------------------------------------------------------------- the cache
-def _key(func: Callable[..., Any], signature: inspect.Signature, args: tuple, kwargs: dict) -> str:
+def _key(func: Callable[..., Any], signature: inspect.Signature, args: tuple, kwargs: dict,
+         fingerprint: str | None = None) -> str:
     bound = signature.bind(*args, **kwargs)
     bound.apply_defaults()
     arguments = [(k, type(v).__qualname__, repr(v)) for k, v in bound.arguments.items()]
     return repr((CACHE_FORMAT, func.__module__, func.__qualname__, arguments,
-                 source_fingerprint(func.__module__), _versions()))
+                 fingerprint or source_fingerprint(func.__module__), _versions()))
 
 
 def _write(path: Path, payload: tuple[str, Any]) -> None:
@@ -165,13 +167,18 @@ def disk_cached(func: F) -> F:
     """
     signature = inspect.signature(func)
     short = f"{func.__module__.rpartition('.')[2]}.{func.__qualname__}"
+    # The fingerprint of the source as it is imported now, not at the first call: a process that
+    # imported the old code and called after an edit would otherwise store the old code's result
+    # under the new code's key (found when a kernel that started before an edit wrote a stale
+    # crossover that every later run then read).
+    fingerprint = source_fingerprint(func.__module__) if cache_dir() is not None else None
 
     @functools.wraps(func)
     def wrapper(*args: Any, **kwargs: Any) -> Any:
         directory = cache_dir()
         if directory is None:
             return func(*args, **kwargs)
-        key = _key(func, signature, args, kwargs)
+        key = _key(func, signature, args, kwargs, fingerprint)
         path = directory / f"{short}-{hashlib.sha256(key.encode()).hexdigest()[:40]}.pickle"
         try:
             with open(path, "rb") as fh:
