@@ -69,16 +69,17 @@ function matchRow(prev, next, big, costOnly = false, exactUpTo = 6) {
   return [row, cost];
 }
 
-export function sortedLocus(loopNum, loopDen, gainSign, kRef, nGains, scale, exactUpTo = 6) {
+export function sortedLocus(loopNum, loopDen, gainSign, kRef, nGains, scale, exactUpTo = 6, polished = true) {
   // coursekit.design.explorer_locus.sorted_locus: [0, log-spaced gains around kRef], refined
   // (up to four rounds) where the roots move furthest, then sorted into branches. exactUpTo: the
   // largest number of branches matched row to row by trying every permutation (the Python's 6;
-  // the design studio, whose loops reach order 10, passes less and matches the rest nearest-first).
+  // the design studio, whose loops reach order 10, passes less and matches the rest nearest-first);
+  // polished: Newton-polish each root (the explorer's; the studio draws its locus from the QR's roots).
   const nBase = Math.max(2, Math.floor(nGains / 2));
   const [d0, d1] = GAIN_DECADES;
   let grid = [0];
   for (let i = 0; i < nBase - 1; i++) grid.push(kRef * Math.pow(10, nBase > 2 ? d0 + (d1 - d0) * i / (nBase - 2) : d0));
-  const rootsAt = (k) => characteristicRoots(polyAddScaled(loopDen, gainSign * k, loopNum));
+  const rootsAt = (k) => characteristicRoots(polyAddScaled(loopDen, gainSign * k, loopNum), polished);
   let rows = grid.map(rootsAt);
   const big = 1e6 * scale;
   const jumps = new Map(); // row -> [next row, cost]: intervals already measured keep their cost

@@ -243,9 +243,10 @@ function polish(p, root) { // a few guarded Newton steps on p at root
   return [zr, zi];
 }
 
-export function roots(poly) {
+export function roots(poly, polished = true) {
   // numpy.roots: leading zeros dropped, trailing zeros give exact roots at 0, the rest are the
-  // eigenvalues of the companion matrix (here: balanced Hessenberg QR, then Newton polish).
+  // eigenvalues of the companion matrix (here: balanced Hessenberg QR, then Newton polish unless
+  // polished is false: a drawn locus needs no more than the QR's accuracy).
   let p = trimLead(poly);
   let nz = 0;
   while (p.length > 1 && p[p.length - 1] === 0) { p = p.slice(0, -1); nz++; }
@@ -258,18 +259,18 @@ export function roots(poly) {
     for (let i = 2; i <= n; i++) a[i][i - 1] = 1;
     const ev = eigHessenberg(a, n);
     if (ev === null) for (let i = 0; i < n; i++) out.push([NaN, NaN]);
-    else for (const e of ev) out.push(polish(p, e));
+    else for (const e of ev) out.push(polished ? polish(p, e) : e);
   }
   for (let i = 0; i < nz; i++) out.push([0, 0]);
   return out;
 }
 
-export function characteristicRoots(coeffs) {
+export function characteristicRoots(coeffs, polished = true) {
   // coursekit.numerics.batched_roots for one row: roots at infinity where the leading
   // coefficient vanishes exactly.
   const order = coeffs.length - 1;
-  if (coeffs[0] !== 0) return roots(coeffs);
-  const r = coeffs.every((c) => c === 0) ? [] : roots(coeffs);
+  if (coeffs[0] !== 0) return roots(coeffs, polished);
+  const r = coeffs.every((c) => c === 0) ? [] : roots(coeffs, polished);
   while (r.length < order) r.push([Infinity, 0]);
   return r;
 }

@@ -20,7 +20,7 @@ import { checkCompensator, compensatorTf, compensatorRoots, compensatorProblems,
 import { frequencyGrid, freqResp, loopMargins, nyquistCount } from "./frequency.js";
 
 const STUDIO_GAINS = 160;     // points of the locus's gain grid up to order 4 (the explorer's 240 for its PID)
-const STUDIO_GAINS_MIN = 100; // ... scaled down as 1/order beyond it, to this at the least (order 7 and up): a
+const STUDIO_GAINS_MIN = 80;  // ... scaled down as 1/order beyond it, to this at the least (order 8 and up): a
                               // root solve costs about the order squared, and the refinement puts the points
                               // where the roots move
 const STUDIO_EXACT_MATCH = 4; // branches matched by every permutation; more, nearest-first (loop.js's matchRow)
@@ -169,7 +169,7 @@ export function studioCompute(plant, state) {
   for (const z of [...olPoles, ...olZeros, pole]) if (isFiniteC(z)) scale = Math.max(scale, cabs(z));
   const order = loopDen.length - 1;
   const nGains = Math.max(STUDIO_GAINS_MIN, Math.round(STUDIO_GAINS * 4 / Math.max(4, order)));
-  const locus = sortedLocus(loopNum, loopDen, gainSign, kRef, nGains, scale, STUDIO_EXACT_MATCH);
+  const locus = sortedLocus(loopNum, loopDen, gainSign, kRef, nGains, scale, STUDIO_EXACT_MATCH, false);
   const branches = [];
   for (let j = 0; j < order; j++) branches.push(locus.rows.map((row) => row[j]));
 
