@@ -459,8 +459,7 @@ def test_chapter_12_s_studio_holds_the_placed_lead_lag_and_the_report_s_limit() 
     placed = Compensator.from_json(stored["compensator"])
     seen = studio.reference(*studio.state_of(studio.studio_state("propeller-printed", controller=placed)))
     cl = control.feedback(placed.tf * G, 1).poles()
-    assert _poles_match([[z.real, z.imag] for z in seen["closed_loop_poles"] for z in [complex(*z)]],
-                        [[z.real, z.imag] for z in cl], 1e-6) is None
+    assert _poles_match(seen["closed_loop_poles"], [[z.real, z.imag] for z in cl], 1e-6) is None
     printed = studio.reference(*studio.state_of(studio.studio_state(
         "propeller-printed", controller=Compensator.from_lead_lag(REPORT_LEAD_LAG))))
     shape = LeadLag(1.0, REPORT_LEAD_LAG.zeros, REPORT_LEAD_LAG.poles).transfer_function() * G

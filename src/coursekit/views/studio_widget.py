@@ -39,11 +39,6 @@ __all__ = ["STATIC_URL", "DesignStudio", "StaticStudio", "design_studio", "studi
 STATIC_URL = "../_static/coursekit-studio.js"
 
 
-def _start(plant_id: str | None, controller: Any, requirements: dict[str, Any] | None,
-           sample_time: float | None) -> dict[str, Any]:
-    return studio.studio_state(plant_id, controller=controller, requirements=requirements, sample_time=sample_time)
-
-
 class DesignStudio(anywidget.AnyWidget):
     """The live studio: ``DesignStudio(plant_id=None, controller=None, requirements=None, sample_time=None)``."""
 
@@ -58,7 +53,7 @@ class DesignStudio(anywidget.AnyWidget):
 
     def __init__(self, plant_id: str | None = None, controller: Any = None,
                  requirements: dict[str, Any] | None = None, sample_time: float | None = None) -> None:
-        state = _start(plant_id, controller, requirements, sample_time)
+        state = studio.studio_state(plant_id, controller=controller, requirements=requirements, sample_time=sample_time)
         super().__init__(plants=state["plants"], plant_id=state["plant_id"], compensator=state["compensator"],
                          requirements=state["requirements"], sample_time=state["sample_time"])
 
@@ -126,7 +121,7 @@ for (const el of document.querySelectorAll("div.ck-studio:not([data-ck-mounted])
 def studio_html(plant_id: str | None = None, *, controller: Any = None, requirements: dict[str, Any] | None = None,
                 sample_time: float | None = None, url: str = STATIC_URL) -> str:
     """The static embed of the studio on ``plant_id`` (its JSON: :func:`~coursekit.views.explorer_web.studio.studio_state`)."""
-    state = _start(plant_id, controller, requirements, sample_time)
+    state = studio.studio_state(plant_id, controller=controller, requirements=requirements, sample_time=sample_time)
     plant = plant_by_id(state["plants"], state["plant_id"])
     pid = html.escape(str(plant["id"]), quote=True)
     label = html.escape(f"design studio: {plant.get('label', plant['id'])}", quote=True)
@@ -143,7 +138,7 @@ class StaticStudio:
 
     def __init__(self, plant_id: str | None = None, controller: Any = None,
                  requirements: dict[str, Any] | None = None, sample_time: float | None = None) -> None:
-        _start(plant_id, controller, requirements, sample_time)  # refuses bad input now
+        studio.studio_state(plant_id, controller=controller, requirements=requirements, sample_time=sample_time)  # refuses bad input now
         self.args = (plant_id, controller, requirements, sample_time)
 
     def _repr_html_(self) -> str:

@@ -263,8 +263,9 @@ def reference(plant: dict[str, Any], state: dict[str, Any]) -> dict[str, Any]:
         raise ValueError(f"sample_time must lie in (0, {t_final:g}] s (at most the response's length), got {T}")
     K = comp.gain
     unit = Compensator(1.0, comp.zeros, comp.poles)
-    loop_num = np.polymul(*[_poly(unit.tf)[0], np.asarray(plant["num"], dtype=float)])
-    loop_den = np.polymul(_poly(unit.tf)[1], np.asarray(plant["den"], dtype=float))
+    unit_num, unit_den = _poly(unit.tf)
+    loop_num = np.polymul(unit_num, np.asarray(plant["num"], dtype=float))
+    loop_den = np.polymul(unit_den, np.asarray(plant["den"], dtype=float))
     if len(np.trim_zeros(loop_num, "f")) > len(np.trim_zeros(loop_den, "f")):
         raise ValueError("the compensator makes the loop improper: add a pole (a derivative filter)")
     closed = np.roots(np.polyadd(loop_den, K * loop_num))

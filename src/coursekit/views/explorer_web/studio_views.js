@@ -13,7 +13,7 @@
 //   on). Returns {view, frame}.
 
 import { cabs, isFiniteC } from "./numerics.js";
-import { COLORS, locusView, setupCanvas, frame, marker, clip, drawRegion, drawBranches } from "./views.js";
+import { COLORS, locusView, setupCanvas, frame, marker, drawRegion, drawBranches, drawTrace } from "./views.js";
 
 const HANDLE_R = 7;           // a compensator handle's radius (px)
 const MATCH_RTOL = 1e-6;      // an open-loop zero this close to a compensator zero is that zero
@@ -128,18 +128,7 @@ export function drawStudioStep(canvas, res, stepView) {
   ctx.beginPath(); ctx.moveTo(X(ts), T); ctx.lineTo(X(ts), h - B); ctx.stroke();
   ctx.strokeStyle = "#777"; ctx.setLineDash([4, 3]);
   ctx.beginPath(); ctx.moveTo(L, Y(1)); ctx.lineTo(w - R, Y(1)); ctx.stroke(); ctx.setLineDash([]);
-  const line = (t, y, color, steps, width) => {
-    ctx.strokeStyle = color; ctx.lineWidth = width; ctx.beginPath();
-    let pen = false;
-    for (let i = 0; i < t.length; i++) {
-      if (!Number.isFinite(y[i])) { pen = false; continue; }
-      const x = X(t[i]), yy = clip(Y(y[i]));
-      if (!pen) ctx.moveTo(x, yy);
-      else { if (steps) ctx.lineTo(x, clip(Y(y[i - 1]))); ctx.lineTo(x, yy); }
-      pen = true;
-    }
-    ctx.stroke();
-  };
+  const line = (t, y, color, steps, width) => drawTrace(ctx, X, Y, t, y, color, steps, width);
   if (s) line(s.t, s.y, COLORS.sampled, true, 1.3);
   line(res.t, res.y, COLORS.step, false, 2);
   ctx.restore();

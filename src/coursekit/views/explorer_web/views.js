@@ -239,6 +239,20 @@ export function drawLocusPanel(canvas, res, view, dragging) {
 
 // ------------------------------------------------------------------ the step-response panel
 
+// a response y(t) as a line (steps: held between samples, as a zero-order hold); a non-finite sample breaks it
+export function drawTrace(ctx, X, Y, t, y, color, steps, width) {
+  ctx.strokeStyle = color; ctx.lineWidth = width; ctx.beginPath();
+  let pen = false;
+  for (let i = 0; i < t.length; i++) {
+    if (!Number.isFinite(y[i])) { pen = false; continue; }
+    const x = X(t[i]), yy = clip(Y(y[i]));
+    if (!pen) ctx.moveTo(x, yy);
+    else { if (steps) ctx.lineTo(x, clip(Y(y[i - 1]))); ctx.lineTo(x, yy); }
+    pen = true;
+  }
+  ctx.stroke();
+}
+
 export function drawStepPanel(canvas, res, stepView) {
   const [ctx, w, h2] = setupCanvas(canvas);
   // limits from the continuous response (within +/-5 when it diverges); the sampled one
@@ -259,18 +273,7 @@ export function drawStepPanel(canvas, res, stepView) {
   ctx.fillRect(L, Y(1.02), w - L - R, Y(0.98) - Y(1.02));
   ctx.strokeStyle = "#777"; ctx.setLineDash([4, 3]); ctx.lineWidth = 1;
   ctx.beginPath(); ctx.moveTo(L, Y(1)); ctx.lineTo(w - R, Y(1)); ctx.stroke(); ctx.setLineDash([]);
-  const line = (t, y, color, steps, width) => {
-    ctx.strokeStyle = color; ctx.lineWidth = width; ctx.beginPath();
-    let pen = false;
-    for (let i = 0; i < t.length; i++) {
-      if (!Number.isFinite(y[i])) { pen = false; continue; }
-      const x = X(t[i]), yy = clip(Y(y[i]));
-      if (!pen) ctx.moveTo(x, yy);
-      else { if (steps) ctx.lineTo(x, clip(Y(y[i - 1]))); ctx.lineTo(x, yy); }
-      pen = true;
-    }
-    ctx.stroke();
-  };
+  const line = (t, y, color, steps, width) => drawTrace(ctx, X, Y, t, y, color, steps, width);
   line(res.sampled.t, res.sampled.y, COLORS.sampled, true, 1.3);
   line(res.t, res.y, COLORS.step, false, 2);
   if (Number.isFinite(res.settling_time) && res.settling_time > 0) {
