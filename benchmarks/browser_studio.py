@@ -12,7 +12,8 @@ animation frame each.
 
 * **JS update**: what the studio records per move, ``performance.now()`` around its update:
   ``studioCompute`` (locus, closed loop, Bode, margins, Nyquist, continuous and sampled step,
-  requirement checks) and the redraw of the four canvases and the status lists;
+  requirement checks) and the redraw of the four canvases and the status lists (the drawing's
+  share, the update less its ``compute_ms``, is printed too);
 * **Python**: :func:`coursekit.views.explorer_web.studio.reference` on the same states (python-control
   and coursekit; no drawing), for the ratio.
 
@@ -147,6 +148,7 @@ def main() -> int:
                         print(f"only {len(records)} updates recorded for {N_DRAGS} moves")
                         return 1
                     js = [r["update_ms"] for r in records]
+                    drawing = statistics.median(r["update_ms"] - r["compute_ms"] for r in records)
                     base = page.evaluate(BASELINE_JS, [plant, {**{k: plant["defaults"][k] for k in ew.PARAMS}},
                                                        {"compensator": comp, "requirements": plant["studio"]["requirements"],
                                                         "sample_time": plant["defaults"]["sample_time"]}])
@@ -159,7 +161,7 @@ def main() -> int:
                     met = statistics.median(js) <= AIM_MEDIAN_MS and float(np.percentile(js, 95)) <= AIM_P95_MS
                     worst.append(met)
                     print(f"{plant['id']:<18} {name:<9} JS update (compute + 4 views): {summary(js)} "
-                          f"[{'met' if met else 'NOT met'}]; Python reference {summary(py)}; studioCompute "
+                          f"[{'met' if met else 'NOT met'}], of which drawing median {drawing:.2f} ms; Python reference {summary(py)}; studioCompute "
                           f"{base['studio']:.2f} ms = {ratios[-1]:.2f} x the explorer's compute ({base['explorer']:.2f} ms, its PID)")
                     all_js += js
                     all_py += py

@@ -42,7 +42,7 @@
 // Bad input (not an array, a non-finite coefficient, an empty or zero num, an improper loop)
 // throws an Error naming the parameter.
 
-import { roots, polyvalC, trimLead, padTo } from "./numerics.js";
+import { roots, polyvalC, trimLead, padTo, hypot } from "./numerics.js";
 
 const FQ_FEATURE_ZERO = 1e-8;   // python-control drops features with |p| <= 1e-8 (np.isclose)
 const FQ_AXIS_RTOL = 1e-9;      // a root with |Re| <= this * |root| is on the imaginary axis
@@ -145,7 +145,7 @@ export function freqResp(num, den, w) {
     } else {
       const re = (nr * dr + ni * di) / d2, im = (ni * dr - nr * di) / d2;
       out.re[i] = re; out.im[i] = im;
-      mag = Math.hypot(re, im);
+      mag = hypot(re, im);
       const at = Math.atan2(im, re);
       ph = at + 2 * Math.PI * Math.round((branch - at) / (2 * Math.PI));
     }
@@ -274,9 +274,9 @@ function fqNeedsSplit(a, b, d, lsc) {
   // for the count: the angle step of 1 + L, or a jump; for the drawing: a chord of L longer than
   // FQ_DRAW_CHORD of its size (lsc: the curve's size, capped, so that small curves are smooth too)
   if (Math.abs(d) > FQ_STEP_RAD) return true;
-  const chord = Math.hypot(a.lr - b.lr, a.li - b.li);
-  if (chord > 0.5 * Math.min(Math.hypot(1 + a.lr, a.li), Math.hypot(1 + b.lr, b.li))) return true;
-  return chord > FQ_DRAW_CHORD * (0.1 * lsc + Math.min(Math.hypot(a.lr, a.li), Math.hypot(b.lr, b.li)));
+  const chord = hypot(a.lr - b.lr, a.li - b.li);
+  if (chord > 0.5 * Math.min(hypot(1 + a.lr, a.li), hypot(1 + b.lr, b.li))) return true;
+  return chord > FQ_DRAW_CHORD * (0.1 * lsc + Math.min(hypot(a.lr, a.li), hypot(b.lr, b.li)));
 }
 
 export function nyquistCount(num, den, opts = {}) {

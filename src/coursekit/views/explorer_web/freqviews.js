@@ -407,7 +407,14 @@ export function drawNyquistPanel(canvas, nyq, view, req = null) {
   ctx.restore();
   const taken = [...markers.map((m) => ({ ...m })), ...arrows];
   // the curve near -1 (within 40 px) counts as taken for the labels
-  for (const p of px) if (inRect(p) && Math.hypot(p[0] - m1[0], p[1] - m1[1]) < 40) taken.push({ x0: p[0] - 1, x1: p[0] + 1, y0: p[1] - 1, y1: p[1] + 1 });
+  // (a point within a pixel of the last one kept adds nothing: the curve is sampled far finer than that near -1)
+  let kept = null;
+  for (const p of px) {
+    if (!inRect(p) || (p[0] - m1[0]) ** 2 + (p[1] - m1[1]) ** 2 >= 1600) continue;
+    if (kept && Math.abs(p[0] - kept[0]) < 1 && Math.abs(p[1] - kept[1]) < 1) continue;
+    kept = p;
+    taken.push({ x0: p[0] - 1, x1: p[0] + 1, y0: p[1] - 1, y1: p[1] + 1 });
+  }
   const labels = [fvPlace(ctx, "−1", m1[0], m1[1], rect, taken, COLORS.pole, "nyquist")];
   // the criterion, on the plot, in the corner that covers the least of the curve
   const sign = (v) => (v < 0 ? `−${-v}` : `${v}`);

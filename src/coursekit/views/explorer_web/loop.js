@@ -14,7 +14,7 @@
 //
 // It holds no published number: the plant and the design come in as arguments.
 
-import { finite, coefficients, trimLead, polymul, padTo, polyAddScaled, polyval, roots, characteristicRoots, cabs, isFiniteC, cancelCommonRoots, zoh, canonical, stepResponse, overshootPct, settlingTime, steadyStateError, charpoly, fmt, fmtC } from "./numerics.js";
+import { finite, coefficients, trimLead, polymul, padTo, polyAddScaled, polyval, roots, hypot, characteristicRoots, cabs, isFiniteC, cancelCommonRoots, zoh, canonical, stepResponse, overshootPct, settlingTime, steadyStateError, charpoly, fmt, fmtC } from "./numerics.js";
 
 const N_GAINS = 240;            // coursekit.design.explorer_locus.N_GAINS
 const GAIN_DECADES = [-3, 3];   // coursekit.design.explorer_locus.GAIN_DECADES
@@ -46,7 +46,7 @@ function matchRow(prev, next, big, costOnly = false, exactUpTo = 6) {
     const a = next[i], ar = isFiniteC(a) ? a[0] : big, ai = isFiniteC(a) ? a[1] : 0;
     for (let j = 0; j < n; j++) {
       const b = prev[j], br = isFiniteC(b) ? b[0] : big, bi = isFiniteC(b) ? b[1] : 0;
-      d[i * n + j] = Math.hypot(ar - br, ai - bi);
+      d[i * n + j] = hypot(ar - br, ai - bi);
     }
   }
   if (n <= exactUpTo) {
@@ -62,7 +62,7 @@ function matchRow(prev, next, big, costOnly = false, exactUpTo = 6) {
   let cost = 0;
   for (let i = 0; i < n; i++) {
     let jb = 0, db = Infinity;
-    free.forEach((j, idx) => { if (d[i * n + j] < db) { db = d[i * n + j]; jb = idx; } });
+    for (let idx = 0; idx < free.length; idx++) { const dij = d[i * n + free[idx]]; if (dij < db) { db = dij; jb = idx; } }
     const j = free.splice(jb, 1)[0];
     row[j] = next[i]; cost += db;
   }

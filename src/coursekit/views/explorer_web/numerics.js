@@ -275,7 +275,14 @@ export function characteristicRoots(coeffs, polished = true) {
   return r;
 }
 
-export const cabs = (z) => Math.hypot(z[0], z[1]);
+// |x + iy|: the square root of the sum of squares where that neither overflows nor underflows (V8's
+// Math.hypot, which guards both, costs several times more, and the locus and Nyquist loops call it
+// thousands of times per update), Math.hypot outside that range.
+export function hypot(x, y) {
+  const s = x * x + y * y;
+  return s < 1e300 && s > 1e-300 ? Math.sqrt(s) : Math.hypot(x, y);
+}
+export const cabs = (z) => hypot(z[0], z[1]);
 export const isFiniteC = (z) => Number.isFinite(z[0]) && Number.isFinite(z[1]);
 
 // ------------------------------------------------------------------ cancellation of common roots

@@ -232,10 +232,12 @@ export function mountStudio(el, model) {
   // --- one update
   function render() {
     const t0 = performance.now();
+    let tc = t0;
     rafId = 0;
     if (!plant) return 0;
     try {
       const res = studioCompute(plant, { compensator: comp, requirements: req, sample_time: T, t_final: tFinal() });
+      tc = performance.now();
       last = res; computeError = "";
       let out = drawStudioLocus(locusCanvas, res, views.locus, !!drag, selected);
       views.locus = out.view; frames.locus = out.frame;
@@ -251,7 +253,7 @@ export function mountStudio(el, model) {
     }
     showMessage();
     const t1 = performance.now();
-    timings.push({ update_ms: t1 - t0, latency_ms: pendingSince === null ? t1 - t0 : t1 - pendingSince, drag: drag ? drag.kind : null });
+    timings.push({ update_ms: t1 - t0, compute_ms: tc - t0, latency_ms: pendingSince === null ? t1 - t0 : t1 - pendingSince, drag: drag ? drag.kind : null });
     if (timings.length > 5000) timings.splice(0, timings.length - 5000);
     pendingSince = null;
     return t1 - t0;

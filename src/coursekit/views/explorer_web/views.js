@@ -35,9 +35,31 @@ export function ticks(lo, hi, n) {
 
 export function tickLabel(v) { return Math.abs(v) >= 1e4 || (Math.abs(v) < 1e-3 && v !== 0) ? v.toExponential(0) : Number(v.toPrecision(4)).toString(); }
 
+// A canvas's CSS size, kept by a ResizeObserver once the canvas is first drawn: reading clientWidth
+// right after the page's fields or lists change forces the browser to lay the page out again in the
+// middle of a drag (a frame's layout is then done twice). The observer's callback runs after layout,
+// where reading the size costs nothing; the first draw, and a browser without ResizeObserver, read it.
+const canvasSizes = new WeakMap();
+let sizeObserver = null;
+function observeSize(entries) {
+  for (const e of entries) canvasSizes.set(e.target, [e.target.clientWidth, e.target.clientHeight]);
+}
+export function canvasSize(canvas) {
+  const known = canvasSizes.get(canvas);
+  if (known) return known;
+  const size = [canvas.clientWidth, canvas.clientHeight];
+  if (typeof ResizeObserver === "function") {
+    if (!sizeObserver) sizeObserver = new ResizeObserver(observeSize);
+    canvasSizes.set(canvas, size);
+    sizeObserver.observe(canvas);
+  }
+  return size;
+}
+
 export function setupCanvas(canvas) {
   const dpr = window.devicePixelRatio || 1;
-  const w = Math.max(1, canvas.clientWidth), ht = Math.max(1, canvas.clientHeight);
+  const [cw, ch] = canvasSize(canvas);
+  const w = Math.max(1, cw), ht = Math.max(1, ch);
   if (canvas.width !== Math.round(w * dpr) || canvas.height !== Math.round(ht * dpr)) {
     canvas.width = Math.round(w * dpr); canvas.height = Math.round(ht * dpr);
   }
