@@ -228,6 +228,60 @@ def chromium():
         playwright.stop()
 
 
+
+class BrowserPages:
+    """Pages of the session's Chromium, each in a context of its own, that record what goes wrong in
+    them: an uncaught exception (``pageerror``) and, unless ``console=False``, a console error.
+
+    Made by :func:`browser_pages`, which closes them and fails the test on what they recorded."""
+
+    def __init__(self, chromium: Chromium, timeout_ms: float) -> None:
+        self.chromium, self.timeout_ms = chromium, timeout_ms
+        self.contexts: list[Any] = []
+        self.errors: list[str] = []
+
+    def open(self, url: str, *, width: int = 1280, height: int = 900, touch: bool = False,
+             scale: float | None = None, ready: str | None = None, console: bool = True) -> Any:
+        """A fresh page on ``url`` at ``width`` x ``height`` (``touch``: a phone's touch screen, with
+        ``scale`` its device pixel ratio), once the JavaScript condition ``ready`` holds."""
+        options: dict[str, Any] = {"viewport": {"width": width, "height": height}}
+        if touch:
+            options.update(has_touch=True, is_mobile=True)
+        if scale is not None:
+            options["device_scale_factor"] = scale
+        ctx = self.chromium.browser.new_context(**options)
+        self.contexts.append(ctx)
+        page = ctx.new_page()
+        page.set_default_timeout(self.timeout_ms)
+        page.on("pageerror", lambda exc: self.errors.append(f"page error: {exc}"))
+        if console:
+            page.on("console", lambda m: self.errors.append(f"console {m.type}: {m.text}")
+                    if m.type == "error" else None)
+        page.goto(url)
+        if ready is not None:
+            page.wait_for_function(ready)
+        return page
+
+    def close(self) -> None:
+        for ctx in self.contexts:
+            ctx.close()
+        self.contexts.clear()
+
+
+@contextlib.contextmanager
+def browser_pages(chromium: Chromium, timeout_ms: float) -> Iterator[BrowserPages]:
+    """The browser test files' pages: skips (or, under CI, fails) when Chromium is missing, yields a
+    :class:`BrowserPages`, and at the end closes its pages and fails if any recorded an error."""
+    if chromium.missing:
+        missing_browser(chromium.missing)
+    pages = BrowserPages(chromium, timeout_ms)
+    try:
+        yield pages
+    finally:
+        pages.close()
+    assert not pages.errors, pages.errors
+
+
 # --------------------------------------------------------------- loopback HTTP server
 #: What a static host (GitHub Pages, Read the Docs, nginx with gzip on) compresses.
 COMPRESSED_SUFFIXES = frozenset({".html", ".js", ".css", ".json", ".svg", ".txt", ".map", ".xml"})

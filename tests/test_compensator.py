@@ -28,7 +28,7 @@ import numpy as np
 import pytest
 import scipy.signal
 
-from conftest import serve_directory, missing_browser as _missing  # tests/conftest.py
+from conftest import browser_pages, serve_directory  # tests/conftest.py
 from coursekit.design import compensator as cm
 from coursekit.design.compensator import Compensator
 from coursekit.design.leadlag import LeadLag
@@ -462,18 +462,8 @@ def site(tmp_path_factory: pytest.TempPathFactory):
 
 @pytest.fixture()
 def page(chromium: Any, site: str):
-    if chromium.missing:
-        _missing(chromium.missing)
-    ctx = chromium.browser.new_context()
-    pg = ctx.new_page()
-    pg.set_default_timeout(TIMEOUT_MS)
-    errors: list[str] = []
-    pg.on("pageerror", lambda exc: errors.append(f"page error: {exc}"))
-    pg.on("console", lambda m: errors.append(f"console {m.type}: {m.text}") if m.type == "error" else None)
-    pg.goto(site + "index.html")
-    yield pg
-    ctx.close()
-    assert not errors, errors
+    with browser_pages(chromium, TIMEOUT_MS) as pages:
+        yield pages.open(site + "index.html")
 
 
 def _call(page: Any, body: str, arg: Any = None, module: str = "compensator.js") -> Any:

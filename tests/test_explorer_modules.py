@@ -39,7 +39,7 @@ import numpy as np
 import pytest
 import scipy.linalg
 
-from conftest import serve_directory, missing_browser as _missing  # tests/conftest.py
+from conftest import browser_pages, serve_directory  # tests/conftest.py
 from coursekit import metrics, sphinx_offline
 from coursekit.design import rootlocus, specs
 from coursekit.views import explorer_web as ew
@@ -204,18 +204,8 @@ def site(tmp_path_factory: pytest.TempPathFactory):
 
 @pytest.fixture()
 def page(chromium: Any, site: str):
-    if chromium.missing:
-        _missing(chromium.missing)
-    ctx = chromium.browser.new_context(viewport={"width": 1280, "height": 900})
-    pg = ctx.new_page()
-    pg.set_default_timeout(TIMEOUT_MS)
-    errors: list[str] = []
-    pg.on("pageerror", lambda exc: errors.append(f"page error: {exc}"))
-    pg.on("console", lambda m: errors.append(f"console {m.type}: {m.text}") if m.type == "error" else None)
-    pg.goto(site + "index.html")
-    yield pg
-    ctx.close()
-    assert not errors, errors
+    with browser_pages(chromium, TIMEOUT_MS) as pages:
+        yield pages.open(site + "index.html")
 
 
 def _call(page: Any, module: str, body: str, arg: Any = None) -> Any:
@@ -385,3 +375,19 @@ def test_ui_accepts_typed_values_exactly_when_python_does(page: Any) -> None:
         const out = [n, r.closed_loop_poles.length, m.PARAM_NAMES.length]; stop(); return out;""", ew.static_state())
     ref = ew.reference(plant, {k: plant["defaults"][k] for k in ew.PARAMS})
     assert mounted == [2, len(ref["closed_loop_poles"]), len(ew.PARAMS)]
+
+
+@pytest.mark.browser
+def test_the_shared_page_helper_fails_on_an_error_in_the_page(chromium: Any) -> None:
+    # tests/conftest.py's browser_pages, which every browser test file's page comes from
+    broken = "data:text/html,<title>x</title><script>throw new Error('boom in the page')</script>"
+    with pytest.raises(AssertionError, match="boom in the page"):
+        with browser_pages(chromium, TIMEOUT_MS) as pages:
+            pages.open(broken, ready="document.readyState === 'complete'")
+    with pytest.raises(AssertionError, match="console error: said in the console"):
+        with browser_pages(chromium, TIMEOUT_MS) as pages:
+            pages.open("data:text/html,<title>x</title><script>console.error('said in the console')</script>",
+                       ready="document.readyState === 'complete'")
+    with browser_pages(chromium, TIMEOUT_MS) as pages:   # console=False: only the uncaught errors count
+        pages.open("data:text/html,<title>x</title><script>console.error('said')</script>", console=False,
+                   ready="document.readyState === 'complete'")

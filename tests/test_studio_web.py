@@ -34,7 +34,7 @@ import control
 import numpy as np
 import pytest
 
-from conftest import serve_directory, missing_browser as _missing  # tests/conftest.py
+from conftest import browser_pages, serve_directory  # tests/conftest.py
 from coursekit.design.compensator import Compensator
 from coursekit.views.explorer_web import studio
 from coursekit.views.explorer_web import plant_by_id
@@ -282,26 +282,11 @@ def harness_url(tmp_path_factory: pytest.TempPathFactory):
 
 @pytest.fixture()
 def open_page(chromium: Any, harness_url: str):
-    if chromium.missing:
-        _missing(chromium.missing)
-    contexts, errors = [], []
-
-    def _open(width: int = 1280, height: int = 900, touch: bool = False) -> Any:
-        ctx = chromium.browser.new_context(viewport={"width": width, "height": height}, has_touch=touch,
-                                           is_mobile=touch, device_scale_factor=2 if touch else 1)
-        contexts.append(ctx)
-        page = ctx.new_page()
-        page.set_default_timeout(TIMEOUT_MS)
-        page.on("pageerror", lambda exc: errors.append(f"page error: {exc}"))
-        page.on("console", lambda m: errors.append(f"console {m.type}: {m.text}") if m.type == "error" else None)
-        page.goto(harness_url)
-        page.wait_for_function("window.harness && window.harness.el.coursekitStudio && window.harness.el.coursekitStudio.result()")
-        return page
-
-    yield _open
-    for ctx in contexts:
-        ctx.close()
-    assert not errors, errors
+    """``open_page(width, touch=False)``: a fresh page on the harness; page errors fail the test."""
+    with browser_pages(chromium, TIMEOUT_MS) as pages:
+        yield lambda width=1280, height=900, touch=False: pages.open(
+            harness_url, width=width, height=height, touch=touch, scale=2 if touch else 1,
+            ready="window.harness && window.harness.el.coursekitStudio && window.harness.el.coursekitStudio.result()")
 
 
 def _api(page: Any, expr: str) -> Any:

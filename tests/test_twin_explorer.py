@@ -37,7 +37,7 @@ from coursekit.sim import twin
 from coursekit.views import live, twin_web
 from coursekit.views import twin_web_widget as tww
 from coursekit.views.twin_web import state as ts
-from conftest import missing_browser as _missing  # tests/conftest.py
+from conftest import BrowserPages, browser_pages  # tests/conftest.py
 
 ROOT = Path(__file__).resolve().parent.parent
 TIMEOUT_MS = 60_000
@@ -259,27 +259,18 @@ def site(tmp_path_factory: pytest.TempPathFactory):
         yield base + "index.html"
 
 
-def _open(chromium: Any, site: str, width: int) -> tuple[Any, Any, list[str]]:
-    if chromium.missing:
-        _missing(chromium.missing)
-    touch = width < 600
-    ctx = chromium.browser.new_context(viewport={"width": width, "height": 900}, has_touch=touch, is_mobile=touch)
-    page = ctx.new_page()
-    page.set_default_timeout(TIMEOUT_MS)
-    errors: list[str] = []
-    page.on("pageerror", lambda e: errors.append(str(e)))
-    page.goto(site)
-    page.wait_for_function(f"() => !!document.querySelector('div.ck-twin')?.coursekitTwin?.result()")
+def _open(pages: BrowserPages, site: str, width: int) -> Any:
+    """The twin explorer's test page at ``width`` (a phone's touch screen below 600 px), drawn."""
+    page = pages.open(site, width=width, touch=width < 600,
+                      ready="() => !!document.querySelector('div.ck-twin')?.coursekitTwin?.result()")
     assert page.locator(".ck-twin-fallback").count() == 0
-    return ctx, page, errors
+    return page
 
 
 @pytest.fixture(scope="module")
 def page(chromium: Any, site: str):
-    ctx, pg, errors = _open(chromium, site, 1280)
-    yield pg
-    ctx.close()
-    assert not errors, errors
+    with browser_pages(chromium, TIMEOUT_MS) as pages:
+        yield _open(pages, site, 1280)
 
 
 def _ran(page: Any) -> dict[str, Any]:
@@ -444,8 +435,8 @@ def _layout_problems(page: Any, width: int) -> list[str]:
 @pytest.mark.browser
 @pytest.mark.parametrize("width", (1280, 390))
 def test_layout_at_1280_and_390_px(chromium: Any, site: str, width: int) -> None:
-    ctx, pg, errors = _open(chromium, site, width)
-    try:
+    with browser_pages(chromium, TIMEOUT_MS) as pages:
+        pg = _open(pages, site, width)
         pg.select_option("div.ck-twin select", "cascade")     # the law with the most gains
         _wait_ran(pg, "s.law === 'cascade'")
         pg.evaluate(f"() => {{ const n = {_API}.result().n; const s = document.querySelector('div.ck-twin input[aria-label=\"time in the run\"]');"
@@ -455,9 +446,6 @@ def test_layout_at_1280_and_390_px(chromium: Any, site: str, width: int) -> None
         out = ROOT / "_build" / "screenshots"
         out.mkdir(parents=True, exist_ok=True)
         pg.locator("div.ck-twin").screenshot(path=str(out / f"twin-explorer-{width}.png"))
-        assert not errors, errors
-    finally:
-        ctx.close()
 
 
 # =========================================================================== the live widget, in JupyterLab

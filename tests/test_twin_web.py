@@ -50,7 +50,7 @@ from typing import Any
 import numpy as np
 import pytest
 
-from conftest import serve_directory, missing_browser as _missing  # tests/conftest.py
+from conftest import browser_pages, serve_directory  # tests/conftest.py
 from coursekit.sim import twin
 from coursekit.sim.firmware import FirmwareOptions
 from coursekit.sim.imu import ImuModel
@@ -287,18 +287,8 @@ def site(tmp_path_factory: pytest.TempPathFactory):
 
 @pytest.fixture(scope="module")
 def page(chromium: Any, site: str):
-    if chromium.missing:
-        _missing(chromium.missing)
-    errors: list[str] = []
-    ctx = chromium.browser.new_context()
-    pg = ctx.new_page()
-    pg.set_default_timeout(TIMEOUT_MS)
-    pg.on("pageerror", lambda exc: errors.append(f"page error: {exc}"))
-    pg.goto(site)
-    pg.wait_for_function("window.twinReady === true")
-    yield pg
-    ctx.close()
-    assert not errors, errors
+    with browser_pages(chromium, TIMEOUT_MS) as pages:
+        yield pages.open(site, ready="window.twinReady === true")
 
 
 @pytest.fixture(scope="module")
