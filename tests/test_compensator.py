@@ -337,6 +337,12 @@ def test_presets_are_scaled_to_the_plant(name: str) -> None:
     assert Compensator.preset("lead", 1 / control.tf("s") ** 2).zeros == (-1 + 0j,)   # no nonzero pole: w = 1
 
 
+#: python-control's Tustin of the degenerate compensator of gain 0 has the numerator 0, which SciPy's
+#: conversion calls badly conditioned (its warning); expected here: both sides are compared as 0.
+_DEGENERATE_TUSTIN = pytest.mark.filterwarnings("ignore:Badly conditioned filter coefficients:scipy.signal.BadCoefficients")
+
+
+@_DEGENERATE_TUSTIN
 @pytest.mark.parametrize("c", [c for c in degenerate() + random_compensators(30, seed=7) if c.proper],
                          ids=lambda c: f"{c.order}")
 def test_tustin_is_control_s(c: Compensator) -> None:
@@ -524,6 +530,7 @@ def test_the_comparison_catches_a_dropped_conjugate(page: Any, mutant: str) -> N
 
 
 @pytest.mark.browser
+@_DEGENERATE_TUSTIN
 def test_tustin_against_python_control(page: Any) -> None:
     comps = [c for c in degenerate() + random_compensators(40, seed=5) if c.proper]
     design, _ = bl.rootlocus_design()
