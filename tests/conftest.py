@@ -282,6 +282,34 @@ def browser_pages(chromium: Chromium, timeout_ms: float) -> Iterator[BrowserPage
     assert not pages.errors, pages.errors
 
 
+
+#: Hides, for a screenshot, every fixed or sticky element that is neither inside the element shot nor
+#: around it (the theme's header, its skip link): an element taller than the viewport is shot in
+#: scrolled pieces, and the header would be drawn over the middle of it. Returns the hidden elements.
+_HIDE_CHROME = """(target) => {
+  const hidden = [];
+  for (const e of document.body.querySelectorAll('*')) {
+    if (e.contains(target) || target.contains(e)) continue;
+    const pos = getComputedStyle(e).position;
+    if (pos === 'fixed' || pos === 'sticky') { hidden.push([e, e.style.visibility]); e.style.visibility = 'hidden'; }
+  }
+  window.__ckHidden = hidden;
+  return hidden.length;
+}"""
+_SHOW_CHROME = "() => { for (const [e, v] of window.__ckHidden || []) e.style.visibility = v; window.__ckHidden = []; }"
+
+
+def screenshot_element(locator: Any, path: Path) -> int:
+    """A screenshot of ``locator``'s element in a book page, without the page's fixed header over it;
+    returns how many fixed or sticky elements were hidden for it."""
+    hidden = locator.evaluate(_HIDE_CHROME)
+    try:
+        locator.screenshot(path=str(path))
+    finally:
+        locator.page.evaluate(_SHOW_CHROME)
+    return hidden
+
+
 # --------------------------------------------------------------- loopback HTTP server
 #: What a static host (GitHub Pages, Read the Docs, nginx with gzip on) compresses.
 COMPRESSED_SUFFIXES = frozenset({".html", ".js", ".css", ".json", ".svg", ".txt", ".map", ".xml"})

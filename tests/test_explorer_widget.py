@@ -439,7 +439,7 @@ def _screenshot_dir() -> Path:
 @pytest.mark.browser
 def test_book_page_mounts_every_explorer(chromium, built_book):
     """The built chapter 5: every ``div.ck-explorer`` mounts from the shipped module, also at 390 px."""
-    from conftest import serve_directory
+    from conftest import screenshot_element, serve_directory
 
     browser = _browser(chromium)
     page_rel = "notebooks/05_root_locus_design.html"
@@ -463,7 +463,7 @@ def test_book_page_mounts_every_explorer(chromium, built_book):
             assert sum(u.endswith("/_static/coursekit-explorer.js") for u in scripts) == 1
             first = page.locator("div.ck-explorer").first
             first.scroll_into_view_if_needed()
-            first.screenshot(path=str(_screenshot_dir() / f"05_explorer_book_{name}.png"))
+            screenshot_element(first, _screenshot_dir() / f"05_explorer_book_{name}.png")
             ctx.close()
 
 

@@ -34,7 +34,7 @@ import control
 import numpy as np
 import pytest
 
-from conftest import browser_pages, serve_directory  # tests/conftest.py
+from conftest import browser_pages, screenshot_element, serve_directory  # tests/conftest.py
 from coursekit.design.compensator import Compensator
 from coursekit.views.explorer_web import studio
 from coursekit.views.explorer_web import plant_by_id
@@ -525,7 +525,7 @@ def test_book_pages_mount_every_studio(chromium: Any, built_book: Any) -> None:
                 el = page.locator("div.ck-studio").first
                 el.scroll_into_view_if_needed()
                 SCREENSHOTS.mkdir(parents=True, exist_ok=True)
-                el.screenshot(path=str(SCREENSHOTS / f"studio-{rel.split('/')[1][:2]}-book-{width}.png"))
+                screenshot_element(el, SCREENSHOTS / f"studio-{rel.split('/')[1][:2]}-book-{width}.png")
                 ctx.close()
 
 
