@@ -8,7 +8,8 @@ outside the repository, runs the page's own ``python -m venv`` and ``pip install
 environment's ``bin/`` first on ``PATH``, which is what ``source .venv/bin/activate`` does), and
 executes every chapter there, each top to bottom in a fresh kernel of that environment, two at
 a time, without the thesis's text (``COURSEKIT_SEEDS`` unset) and without the repository on the
-path.
+path, and with an empty SymPy cache (``COURSEKIT_CACHE_DIR`` in the student's folder: a new student's
+``~/.cache/coursekit`` is empty, this machine's is not), so the derivations run as on a new machine.
 
 It is the test that caught chapters importing MyST-NB, which the wheel does not bring
 (:mod:`coursekit.views.glue`), and chapter 10's host tool needing pyserial. It installs about a
@@ -130,7 +131,10 @@ def test_every_downloaded_chapter_runs_after_the_students_install(built_book: An
     venv_cmd, install_cmd = students_commands()
     python = shutil.which("python3") or sys.executable
     env = {k: v for k, v in os.environ.items()
-           if k not in ("COURSEKIT_SEEDS", "PYTHONPATH", "VIRTUAL_ENV", "PYTHONHOME")}
+           if k not in ("COURSEKIT_SEEDS", "PYTHONPATH", "VIRTUAL_ENV", "PYTHONHOME", "COURSEKIT_NO_CACHE")}
+    # a new student's SymPy cache is empty: not this machine's ~/.cache/coursekit, which earlier runs filled
+    cache = home / "cache" / "coursekit" / "sympy"
+    env["COURSEKIT_CACHE_DIR"] = str(cache)
     # the students' page says `python`: this machine's Python 3, not the test's own venv
     subprocess.run([python, *venv_cmd[1:]], cwd=home, env=env, check=True, timeout=600)
     venv_dir = home / venv_cmd[-1]
@@ -157,6 +161,7 @@ def test_every_downloaded_chapter_runs_after_the_students_install(built_book: An
     failed = [f"{name}: {r['error']}" for name, r in results.items() if r["error"]]
     assert not failed, "chapters that do not run after the students' install:\n" + "\n\n".join(failed)
     assert len(list((home / "ran").glob("*.ipynb"))) == len(chapters)
+    assert any(cache.rglob("*")), f"the chapters ran without filling the student's SymPy cache at {cache}"
 
 
 # The long test above comes first in this file: under ``--dist loadfile`` a worker is given its next
