@@ -47,7 +47,7 @@ from coursekit.views.explorer_web import jsmodules
 from test_explorer_web import compare, grid
 
 FOLDER = ew.EXPLORER_JS.parent
-ORDER = ["numerics.js", "loop.js", "views.js", "ui.js", "explorer.js"]
+ORDER = ["numerics.js", "loop.js", "model.js", "canvas.js", "views.js", "ui.js", "explorer.js"]
 ENTRY_EXPORTS = ["checkTyped", "compute", "default", "mount", "mountStatic", "overshootText", "staticModel"]
 MAX_JS_LINES = 600
 TIMEOUT_MS = 120_000
@@ -327,14 +327,14 @@ def test_loop_against_python(page: Any, plant: dict[str, Any]) -> None:
 @pytest.mark.parametrize("plant", ew.plants_data(), ids=lambda p: p["id"])
 def test_views_draw_every_pole_and_zero_python_computes(page: Any, plant: dict[str, Any]) -> None:
     params = {k: plant["defaults"][k] for k in ew.PARAMS}
-    drawn = _call(page, "views.js", """const loop = await window.load("loop.js");
+    drawn = _call(page, "views.js", """const loop = await window.load("loop.js"), canvas = await window.load("canvas.js");
         const res = loop.compute(arg[0], arg[1]);
         const make = () => { const c = document.createElement("canvas");
             c.style.cssText = "width:500px;height:300px;display:block"; document.body.append(c); return c; };
         const out = m.drawLocusPanel(make(), res, null, false);
         const range = m.drawStepPanel(make(), res, null);
         return { view: out.view, markers: out.frame.markers.map((k) => k.kind), labels: out.frame.labels.length,
-                 note: out.note, range, ticks: m.ticks(-1, 1, 4) };""", [plant, params])
+                 note: out.note, range, ticks: canvas.ticks(-1, 1, 4) };""", [plant, params])
     py = ew.reference(plant, params)
     points = [*py["open_loop_poles"], *py["open_loop_zeros"], *py["closed_loop_poles"], py["design_pole"]]
     v = drawn["view"]

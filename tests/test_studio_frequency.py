@@ -35,7 +35,7 @@ from coursekit.design import frequency as fr
 from coursekit.views import explorer_web as ew
 
 FOLDER = ew.EXPLORER_JS.parent
-MODULES = ["numerics.js", "views.js", "frequency.js", "freqviews.js"]
+MODULES = ["numerics.js", "canvas.js", "views.js", "frequency.js", "freqviews.js"]
 TIMEOUT_MS = 180_000
 PAGE = """<!doctype html><html lang="en"><head><meta charset="utf-8"><link rel="icon" href="data:,">
 <title>studio frequency</title></head><body><main><h1>studio frequency</h1></main>

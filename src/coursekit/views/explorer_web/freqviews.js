@@ -21,7 +21,8 @@
 // - bodeView(bode, margins), nyquistView(nyq): the axes each result wants (pure, for the tests).
 
 import { fmt } from "./numerics.js";
-import { COLORS, ticks, setupCanvas, marker, clip, tickLabel } from "./views.js";
+import { ticks, setupCanvas, tickLabel } from "./canvas.js";
+import { COLORS, marker, clip } from "./views.js";
 
 const FV_FONT = "11px system-ui,sans-serif";
 const FV_BOLD = "bold 11px system-ui,sans-serif";

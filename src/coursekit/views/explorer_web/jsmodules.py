@@ -6,6 +6,10 @@ uses from the others with one-line relative imports::
 
     import { roots, fmt } from "./numerics.js";
 
+A module of a sibling folder may import one of this folder's the same way, one folder up
+(``import { setupCanvas } from "../explorer_web/canvas.js";``: chapter 7's twin explorer
+shares the canvas helpers); a module is named by its path from the entry's folder.
+
 Each host loads exactly one module: anywidget's ``_esm`` is one module's text (JupyterLab
 imports it from a blob URL, where a relative import resolves to nothing), the slide decks
 inline it in a ``<script type="module">``, and the static book ships one file in
@@ -15,7 +19,8 @@ dependency order (each after the modules it imports), their import lines removed
 That works because the modules share one namespace once concatenated, which
 :func:`problems` makes safe; :func:`bundle` refuses to build when it finds any:
 
-* every import line has the one-line form above and names a module of this folder;
+* every import line has the one-line form above and names a module of its folder or of a
+  sibling folder;
 * every imported name is exported by that module, and used by the importing module;
 * no top-level name is declared by two modules (the bundle would not parse);
 * a module uses another module's top-level name only if it imports it (as a separate
@@ -30,14 +35,16 @@ module, and the browser tests that import the modules one by one test the same c
 from __future__ import annotations
 
 import functools
+import os
 import re
 from dataclasses import dataclass
 from pathlib import Path
 
 __all__ = ["Module", "bundle", "identifiers", "modules", "problems"]
 
-#: The only import form the modules use (one line, named imports, a module of this folder).
-IMPORT = re.compile(r'^import \{([^}]*)\} from "\./([\w-]+\.js)";[ \t]*$', re.M)
+#: The only import form the modules use (one line, named imports, a module of the same folder or of a
+#: sibling folder).
+IMPORT = re.compile(r'^import \{([^}]*)\} from "((?:\./|\.\./[\w-]+/)[\w-]+\.js)";[ \t]*$', re.M)
 _ANY_IMPORT = re.compile(r"^import\b.*$", re.M)
 #: A top-level declaration: at the start of a line, optionally exported.
 _DECL = re.compile(r"^(export[ \t]+)?(?:async[ \t]+)?(function\*?|const|let|var|class)[ \t]+([A-Za-z_$][\w$]*)", re.M)
@@ -50,7 +57,7 @@ _EXPORT_DEFAULT = re.compile(r"^export[ \t]+default\b", re.M)
 class Module:
     """One ES module of the folder: its text, its imports and its top-level names."""
 
-    name: str                              # file name, e.g. "numerics.js"
+    name: str                              # path from the entry's folder: "numerics.js", "../explorer_web/canvas.js"
     text: str
     imports: tuple[tuple[str, str], ...]   # (name, module file) in order of appearance
     declared: tuple[str, ...]              # top-level names it declares
@@ -61,15 +68,21 @@ def _names(listing: str) -> list[str]:
     return [n.strip() for n in listing.split(",") if n.strip()]
 
 
-def _parse(path: Path) -> Module:
+def _relative(path: Path, base: Path) -> str:
+    """``path`` named from the folder ``base``: ``x.js`` beside it, ``../folder/x.js`` in a sibling."""
+    return Path(os.path.relpath(os.path.normpath(path), base)).as_posix()
+
+
+def _parse(path: Path, base: Path) -> Module:
     text = path.read_text(encoding="utf-8")
-    imports = tuple((n, m.group(2)) for m in IMPORT.finditer(text) for n in _names(m.group(1)))
+    imports = tuple((n, _relative(path.parent / m.group(2), base))
+                    for m in IMPORT.finditer(text) for n in _names(m.group(1)))
     declared = tuple(m.group(3) for m in _DECL.finditer(text))
     exported = [m.group(3) for m in _DECL.finditer(text) if m.group(1)]
     exported += [n for m in _EXPORT_LIST.finditer(text) for n in _names(m.group(1))]
     if _EXPORT_DEFAULT.search(text):
         exported.append("default")
-    return Module(path.name, text, imports, declared, tuple(exported))
+    return Module(_relative(path, base), text, imports, declared, tuple(exported))
 
 
 def modules(entry: Path) -> list[Module]:
@@ -77,18 +90,21 @@ def modules(entry: Path) -> list[Module]:
     order: list[Module] = []
     seen: dict[str, Module | None] = {}   # None: on the current path (a cycle if met again)
 
+    base = Path(entry).parent
+
     def visit(path: Path, via: str) -> None:
-        if path.name in seen:
-            if seen[path.name] is None:
-                raise ValueError(f"import cycle through {path.name} (imported by {via})")
+        name = _relative(path, base)
+        if name in seen:
+            if seen[name] is None:
+                raise ValueError(f"import cycle through {name} (imported by {via})")
             return
         if not path.is_file():
-            raise ValueError(f"{via} imports {path.name}, which is not in {path.parent}")
-        seen[path.name] = None
-        module = _parse(path)
+            raise ValueError(f"{via} imports {name}, which is not in {path.parent}")
+        seen[name] = None
+        module = _parse(path, base)
         for target in dict.fromkeys(m for _, m in module.imports):
-            visit(path.parent / target, path.name)
-        seen[path.name] = module
+            visit(base / target, name)
+        seen[name] = module
         order.append(module)
 
     visit(Path(entry), "the entry")
@@ -220,8 +236,21 @@ def _strip(module: Module, entry: bool) -> str:
     return text + "\n"
 
 
+_SIBLING = re.compile(r'^import \{[^}]*\} from "\.\./([\w-]+)/', re.M)
+
+
 def _stamp(entry: Path) -> tuple[tuple[str, int, int], ...]:
-    return tuple((p.name, p.stat().st_mtime_ns, p.stat().st_size) for p in sorted(Path(entry).parent.glob("*.js")))
+    """The modules' folders as they are on disk (the entry's, and every sibling folder one imports from)."""
+    folders, todo = set(), [Path(entry).parent]
+    while todo:
+        folder = todo.pop()
+        if folder in folders:
+            continue
+        folders.add(folder)
+        for p in folder.glob("*.js"):
+            todo += [folder.parent / f for f in _SIBLING.findall(p.read_text(encoding="utf-8"))]
+    return tuple((str(p), p.stat().st_mtime_ns, p.stat().st_size)
+                 for folder in sorted(folders) for p in sorted(folder.glob("*.js")))
 
 
 @functools.lru_cache(maxsize=8)

@@ -7,7 +7,8 @@
 // - mountStudio(el, model), mountStudioStatic(el) (studio_ui.js);
 // - the anywidget entry (the default export): render({model, el}) mounts the studio.
 //
-// The modules, by role: numerics.js, loop.js and views.js (the explorer's, shared), compensator.js
+// The modules, by role: numerics.js, loop.js, canvas.js, views.js and model.js (the explorer's,
+// shared), compensator.js
 // (any compensator), frequency.js (Bode, margins, Nyquist), freqviews.js (their drawing),
 // studio_loop.js (one state), studio_views.js (the locus with handles, the step with its
 // envelope), studio_ui.js (the page). It holds no published number.

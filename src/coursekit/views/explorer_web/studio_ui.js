@@ -13,7 +13,8 @@
 
 import { fmt, fmtC, isFiniteC } from "./numerics.js";
 import { COLORS } from "./views.js";
-import { parseTyped, staticModel } from "./ui.js";
+import { parseTyped } from "./ui.js";
+import { staticModel } from "./model.js";
 import { studioCompute } from "./studio_loop.js";
 import { drawStudioLocus, drawStudioStep } from "./studio_views.js";
 import { addRoot, removeRoot, moveRoot, presetFor, checkCompensator } from "./compensator.js";

@@ -13,7 +13,8 @@
 //   on). Returns {view, frame}.
 
 import { cabs, isFiniteC } from "./numerics.js";
-import { COLORS, locusView, setupCanvas, frame, marker, drawRegion, drawBranches, drawTrace } from "./views.js";
+import { setupCanvas } from "./canvas.js";
+import { COLORS, locusView, frame, marker, drawRegion, drawBranches, drawTrace } from "./views.js";
 
 const HANDLE_R = 7;           // a compensator handle's radius (px)
 const MATCH_RTOL = 1e-6;      // an open-loop zero this close to a compensator zero is that zero

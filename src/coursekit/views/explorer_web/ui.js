@@ -1,8 +1,8 @@
 // coursekit explorer, the UI: the page around the views, driven by an anywidget-like model
 // (get, set, save_changes, on, off) so that it runs the same in JupyterLab and in the static book:
 //
-// - staticModel(initial): such a model without a kernel; mountStatic(el) mounts the explorer
-//   on the JSON of coursekit.views.explorer_web.static_state inside el;
+// - mountStatic(el): the explorer mounted, without a kernel (model.js's staticModel), on the JSON
+//   of coursekit.views.explorer_web.static_state inside el;
 // - mount(el, model): the plant buttons, the two panels (views.js), the sliders and number
 //   boxes, the status line and the flags; dragging on the s-plane (mouse, pen, touch); the
 //   traits written back while dragging and followed when Python sets them;
@@ -13,6 +13,7 @@
 import { isFiniteC, fmt, fmtC } from "./numerics.js";
 import { compute, overshootText } from "./loop.js";
 import { COLORS, drawLocusPanel, drawStepPanel } from "./views.js";
+import { staticModel } from "./model.js";
 
 // ------------------------------------------------------------------ the page: models
 
@@ -25,32 +26,6 @@ export const LABELS = {
   overshoot_pct: "Maximum overshoot (%)",
   settling_time: "Settling time, 2 % (s)",
 };
-
-export function staticModel(initial = {}) {
-  // an in-page model with the anywidget interface (no kernel): get/set/save_changes/on/off
-  const state = { ...initial };
-  const listeners = new Map();
-  return {
-    get: (name) => state[name],
-    set(name, value) {
-      const old = state[name];
-      state[name] = value;
-      if (old !== value) for (const cb of [...(listeners.get(`change:${name}`) || [])]) cb({ name, old, new: value });
-    },
-    save_changes() {},
-    on(event, cb) {
-      if (!listeners.has(event)) listeners.set(event, []);
-      listeners.get(event).push(cb);
-    },
-    off(event, cb) {
-      if (event === undefined) { listeners.clear(); return; }
-      if (cb === undefined) { listeners.delete(event); return; }
-      const list = listeners.get(event) || [];
-      const i = list.indexOf(cb);
-      if (i >= 0) list.splice(i, 1);
-    },
-  };
-}
 
 export function mountStatic(el) {
   const script = el.querySelector('script[type="application/json"]');

@@ -9,65 +9,17 @@
 //   pixel maps and drawn boxes (for dragging, hit tests and the tests), the stacked-markers note;
 // - drawStepPanel(canvas, res, stepView): the continuous and the sampled step responses with the
 //   reference, the 2 % band and the settling time; returns the y-axis range it used;
-// - COLORS (the legend uses them too), ticks (axis ticks), locusView (the axes a result wants).
+// - COLORS (the legend uses them too), locusView (the axes a result wants); the axis ticks and the
+//   canvas set-up are canvas.js's.
 
 import { cabs, isFiniteC, fmtC } from "./numerics.js";
+import { setupCanvas, ticks, tickLabel } from "./canvas.js";
 
 // ------------------------------------------------------------------ axes, ticks and markers
 
 export const COLORS = { branch: ["#1f77b4", "#2ca02c", "#9467bd", "#8c564b", "#17becf", "#7f7f7f", "#bcbd22", "#e377c2"],
   pole: "#d62728", cl: "#ff7f0e", pd: "#c2185b", pi: "#00796b", region: "rgba(46,160,67,0.13)",
   step: "#1f77b4", sampled: "#e65100", grid: "#e4e4e4", axis: "#8a8a8a", text: "#333" };
-
-export function niceStep(span, n) {
-  const raw = span / Math.max(1, n);
-  const mag = Math.pow(10, Math.floor(Math.log10(raw)));
-  for (const m of [1, 2, 2.5, 5, 10]) if (m * mag >= raw) return m * mag;
-  return 10 * mag;
-}
-
-export function ticks(lo, hi, n) {
-  if (!(hi > lo) || !Number.isFinite(lo) || !Number.isFinite(hi)) return [];
-  const st = niceStep(hi - lo, n), out = [];
-  for (let v = Math.ceil(lo / st) * st; v <= hi + 1e-9 * st; v += st) out.push(Math.abs(v) < 1e-12 * st ? 0 : v);
-  return out;
-}
-
-export function tickLabel(v) { return Math.abs(v) >= 1e4 || (Math.abs(v) < 1e-3 && v !== 0) ? v.toExponential(0) : Number(v.toPrecision(4)).toString(); }
-
-// A canvas's CSS size, kept by a ResizeObserver once the canvas is first drawn: reading clientWidth
-// right after the page's fields or lists change forces the browser to lay the page out again in the
-// middle of a drag (a frame's layout is then done twice). The observer's callback runs after layout,
-// where reading the size costs nothing; the first draw, and a browser without ResizeObserver, read it.
-const canvasSizes = new WeakMap();
-let sizeObserver = null;
-function observeSize(entries) {
-  for (const e of entries) canvasSizes.set(e.target, [e.target.clientWidth, e.target.clientHeight]);
-}
-export function canvasSize(canvas) {
-  const known = canvasSizes.get(canvas);
-  if (known) return known;
-  const size = [canvas.clientWidth, canvas.clientHeight];
-  if (typeof ResizeObserver === "function") {
-    if (!sizeObserver) sizeObserver = new ResizeObserver(observeSize);
-    canvasSizes.set(canvas, size);
-    sizeObserver.observe(canvas);
-  }
-  return size;
-}
-
-export function setupCanvas(canvas) {
-  const dpr = window.devicePixelRatio || 1;
-  const [cw, ch] = canvasSize(canvas);
-  const w = Math.max(1, cw), ht = Math.max(1, ch);
-  if (canvas.width !== Math.round(w * dpr) || canvas.height !== Math.round(ht * dpr)) {
-    canvas.width = Math.round(w * dpr); canvas.height = Math.round(ht * dpr);
-  }
-  const ctx = canvas.getContext("2d");
-  ctx.setTransform(dpr, 0, 0, dpr, 0, 0);
-  ctx.clearRect(0, 0, w, ht);
-  return [ctx, w, ht];
-}
 
 export function frame(ctx, w, ht, view, xTitle, yTitle) {
   // axes box, grid and tick labels; returns the data -> pixel maps

@@ -6,7 +6,7 @@
 // - run(config), checkConfig(config) (twin.js: coursekit.sim.twin.run, tick for tick);
 // - checkState, configFor, runState, verdict, parseTyped, checkTyped (twin_state.js: a state
 //   checked, turned into twin.js's config and run, and said in one line);
-// - mount(el, model), staticModel(initial), mountStatic(el) (twin_ui.js);
+// - mount(el, model), mountStatic(el) (twin_ui.js); staticModel(initial) (../explorer_web/model.js);
 // - the anywidget entry (the default export): render({model, el}) mounts the explorer.
 //
 // The modules, by role: twin.js (the engine), twin_state.js (the state), twin_views.js (the
@@ -15,7 +15,8 @@
 
 import { run, checkConfig } from "./twin.js";
 import { checkState, configFor, runState, verdict, parseTyped, checkTyped } from "./twin_state.js";
-import { mount, staticModel, mountStatic } from "./twin_ui.js";
+import { mount, mountStatic } from "./twin_ui.js";
+import { staticModel } from "../explorer_web/model.js";
 
 export { run, checkConfig, checkState, configFor, runState, verdict, parseTyped, checkTyped, mount, staticModel, mountStatic };
 

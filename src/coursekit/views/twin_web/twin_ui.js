@@ -1,8 +1,8 @@
 // coursekit twin explorer, the UI: the page around the views, driven by an anywidget-like model
 // (get, set, save_changes, on, off), so that it runs the same in JupyterLab and in the static book:
 //
-// - staticModel(initial): such a model without a kernel; mountStatic(el) mounts the explorer on
-//   the JSON of coursekit.views.twin_web.state.static_state inside el;
+// - mountStatic(el): the explorer mounted, without a kernel (../explorer_web/model.js's
+//   staticModel), on the JSON of coursekit.views.twin_web.state.static_state inside el;
 // - mount(el, model): the law menu, the micro-step and wiring buttons, the noise switch, the
 //   gains of the law and the experiment (tilt, push, length) as sliders with number boxes, the
 //   verdict, the robot's side view (played with a button and a time slider) and the two time
@@ -13,32 +13,10 @@
 
 import { SCENARIO_FIELDS, SCENARIO_LABELS, lawOf, defaultGains, checkState, runState, checkTyped, verdict, facts } from "./twin_state.js";
 import { TWIN_COLORS, drawRobot, drawTraces } from "./twin_views.js";
+import { staticModel } from "../explorer_web/model.js";
 
 // The traits of the model besides data and message, in the order of a state.
 export const TRAITS = ["law", "gains", "microstep", "wiring_sign", "noise", ...SCENARIO_FIELDS];
-
-export function staticModel(initial = {}) {
-  // an in-page model with the anywidget interface (no kernel): get/set/save_changes/on/off
-  const store = { ...initial };
-  const listeners = new Map();
-  return {
-    get: (name) => store[name],
-    set(name, value) {
-      const old = store[name];
-      store[name] = value;
-      if (old !== value) for (const cb of [...(listeners.get(`change:${name}`) || [])]) cb({ name, old, new: value });
-    },
-    save_changes() {},
-    on(event, cb) { if (!listeners.has(event)) listeners.set(event, []); listeners.get(event).push(cb); },
-    off(event, cb) {
-      if (event === undefined) { listeners.clear(); return; }
-      if (cb === undefined) { listeners.delete(event); return; }
-      const list = listeners.get(event) || [];
-      const i = list.indexOf(cb);
-      if (i >= 0) list.splice(i, 1);
-    },
-  };
-}
 
 export function mountStatic(el) {
   const script = el.querySelector('script[type="application/json"]');

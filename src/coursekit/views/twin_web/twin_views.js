@@ -9,39 +9,14 @@
 // - drawTraces(canvas, spec): a time plot of some series with the run's events (engage, stop,
 //   fall) as vertical lines, the push as a band, reference lines and a cursor at one time;
 // - TWIN_COLORS (the legends use them too). Returns of the draw calls: their pixel maps (tests).
+//
+// The canvas set-up and the axis ticks are the explorer's (../explorer_web/canvas.js).
+
+import { setupCanvas, niceStep, ticks, tickLabel } from "../explorer_web/canvas.js";
 
 export const TWIN_COLORS = { tilt: "#1f4e8c", estimate: "#e65100", target: "#6a6a6a", speed: "#2e7d32",
   command: "#8e24aa", engage: "#2e7d32", stop: "#c77700", fall: "#b00020", push: "rgba(198,40,40,0.12)",
   limit: "#9e9e9e", grid: "#e4e4e4", text: "#333", cursor: "#555" };
-
-function prepare(canvas) {
-  const dpr = window.devicePixelRatio || 1;
-  const w = Math.max(1, canvas.clientWidth), h = Math.max(1, canvas.clientHeight);
-  if (canvas.width !== Math.round(w * dpr) || canvas.height !== Math.round(h * dpr)) {
-    canvas.width = Math.round(w * dpr); canvas.height = Math.round(h * dpr);
-  }
-  const ctx = canvas.getContext("2d");
-  ctx.setTransform(dpr, 0, 0, dpr, 0, 0);
-  ctx.clearRect(0, 0, w, h);
-  return [ctx, w, h];
-}
-
-function stepOf(span, count) {
-  const raw = span / Math.max(1, count);
-  const mag = Math.pow(10, Math.floor(Math.log10(raw)));
-  for (const m of [1, 2, 2.5, 5, 10]) if (m * mag >= raw) return m * mag;
-  return 10 * mag;
-}
-
-/** Round tick values from lo to hi, about count of them. */
-export function tickValues(lo, hi, count) {
-  if (!(hi > lo) || !Number.isFinite(lo) || !Number.isFinite(hi)) return [];
-  const st = stepOf(hi - lo, count), out = [];
-  for (let v = Math.ceil(lo / st) * st; v <= hi + 1e-9 * st; v += st) out.push(Math.abs(v) < 1e-12 * st ? 0 : v);
-  return out;
-}
-
-function tickText(v) { return Math.abs(v) >= 1e4 || (Math.abs(v) < 1e-3 && v !== 0) ? v.toExponential(0) : Number(v.toPrecision(4)).toString(); }
 
 // ------------------------------------------------------------------ the robot, side view
 
@@ -61,7 +36,7 @@ function floorView(drawing, res, w, h) {
 
 /** The robot at tick k of res; push: the config's push (or null). Returns {s, cx, floor, axle} (null before layout). */
 export function drawRobot(canvas, drawing, res, k, push) {
-  const [ctx, w, h] = prepare(canvas);
+  const [ctx, w, h] = setupCanvas(canvas);
   if (w < 60 || h < 60) return null;      // not laid out yet (a notebook output being built): nothing to draw
   const { R, H, L, l } = drawing;
   const fv = floorView(drawing, res, w, h), s = fv.s;
@@ -73,12 +48,12 @@ export function drawRobot(canvas, drawing, res, k, push) {
   // the floor and its marks
   ctx.strokeStyle = "#555"; ctx.lineWidth = 1.5;
   ctx.beginPath(); ctx.moveTo(0, fv.floor); ctx.lineTo(w, fv.floor); ctx.stroke();
-  const st = stepOf(2 * fv.half, Math.max(2, Math.floor(w / 70)));
+  const st = niceStep(2 * fv.half, Math.max(2, Math.floor(w / 70)));
   ctx.font = "12px system-ui,sans-serif"; ctx.fillStyle = "#555"; ctx.textAlign = "center"; ctx.textBaseline = "top";
   ctx.lineWidth = 1; ctx.strokeStyle = "#777";
   for (let m = Math.ceil((cx - fv.half) / st) * st; m <= cx + fv.half + 1e-9; m += st) {
     ctx.beginPath(); ctx.moveTo(X(m), fv.floor); ctx.lineTo(X(m), fv.floor + 6); ctx.stroke();
-    ctx.fillText(`${tickText(Math.abs(m) < 1e-12 ? 0 : m)} m`, X(m), fv.floor + 7);
+    ctx.fillText(`${tickLabel(Math.abs(m) < 1e-12 ? 0 : m)} m`, X(m), fv.floor + 7);
   }
   const axle = [X(x), fv.floor - R * s];
   // the chassis, turned by the tilt about the axle (positive: the top leans towards +x)
@@ -125,7 +100,7 @@ export function drawRobot(canvas, drawing, res, k, push) {
  * lines: [{y, color}], cursor: t | null, yTitle, xTitle}. Returns {X, Y, view, box} (null before layout).
  */
 export function drawTraces(canvas, spec) {
-  const [ctx, w, h] = prepare(canvas);
+  const [ctx, w, h] = setupCanvas(canvas);
   if (w < 60 || h < 60) return null;
   const t = spec.t, n = t.length;
   let y0 = Infinity, y1 = -Infinity;
@@ -136,8 +111,8 @@ export function drawTraces(canvas, spec) {
   const pad = 0.06 * (y1 - y0);
   const view = { x0: 0, x1: n > 1 ? t[n - 1] + (t[1] - t[0]) : 1, y0: y0 - pad, y1: y1 + pad };
   ctx.font = "11px system-ui,sans-serif";
-  const yt = tickValues(view.y0, view.y1, Math.max(2, Math.floor((h - 40) / 36)));
-  const Lm = 22 + Math.max(16, ...yt.map((v) => ctx.measureText(tickText(v)).width)), Rm = 8, Tm = 6, Bm = 30;
+  const yt = ticks(view.y0, view.y1, Math.max(2, Math.floor((h - 40) / 36)));
+  const Lm = 22 + Math.max(16, ...yt.map((v) => ctx.measureText(tickLabel(v)).width)), Rm = 8, Tm = 6, Bm = 30;
   const X = (v) => Lm + (v - view.x0) / (view.x1 - view.x0) * (w - Lm - Rm);
   const Y = (v) => Tm + (view.y1 - v) / (view.y1 - view.y0) * (h - Tm - Bm);
   if (spec.band) {
@@ -146,14 +121,14 @@ export function drawTraces(canvas, spec) {
   }
   ctx.lineWidth = 1; ctx.strokeStyle = TWIN_COLORS.grid; ctx.fillStyle = TWIN_COLORS.text;
   ctx.textAlign = "center"; ctx.textBaseline = "top";
-  for (const v of tickValues(view.x0, view.x1, Math.max(2, Math.floor((w - Lm) / 60)))) {
+  for (const v of ticks(view.x0, view.x1, Math.max(2, Math.floor((w - Lm) / 60)))) {
     ctx.beginPath(); ctx.moveTo(X(v), Tm); ctx.lineTo(X(v), h - Bm); ctx.stroke();
-    ctx.fillText(tickText(v), X(v), h - Bm + 3);
+    ctx.fillText(tickLabel(v), X(v), h - Bm + 3);
   }
   ctx.textAlign = "right"; ctx.textBaseline = "middle";
   for (const v of yt) {
     ctx.beginPath(); ctx.moveTo(Lm, Y(v)); ctx.lineTo(w - Rm, Y(v)); ctx.stroke();
-    ctx.fillText(tickText(v), Lm - 4, Y(v));
+    ctx.fillText(tickLabel(v), Lm - 4, Y(v));
   }
   ctx.strokeStyle = "#999"; ctx.strokeRect(Lm, Tm, w - Lm - Rm, h - Tm - Bm);
   ctx.textAlign = "center"; ctx.textBaseline = "bottom";
