@@ -185,6 +185,40 @@ def test_a_clean_set_bundles_in_order(tmp_path: Path) -> None:
     assert "const one = 1;" in text and "export const" not in text and "import" not in text.split("\n", 3)[3]
 
 
+def test_a_module_of_a_sibling_folder_is_bundled_once_under_its_path(tmp_path: Path) -> None:
+    # chapter 7's twin explorer imports the explorer's canvas.js and model.js this way
+    shared = _write(tmp_path / "shared", {"a.js": '// a\nimport { one } from "./c.js";\nexport const two = one + one;\n',
+                                          "c.js": "// c\nexport const one = 1;\n"}).parent
+    entry = _write(tmp_path / "app", {
+        "main.js": '// main\nimport { two } from "../shared/a.js";\nimport { three } from "./b.js";\nexport { two, three };\n',
+        "b.js": '// b\nimport { one } from "../shared/c.js";\nexport const three = one + 2;\n'})
+    text = jsmodules.bundle(entry)
+    assert [line for line in text.splitlines() if line.startswith("// ====")] == [
+        f"// {'=' * 66} {n}" for n in ("../shared/c.js", "../shared/a.js", "b.js", "main.js")]
+    assert text.count("const one = 1;") == 1
+    (shared / "c.js").write_text("// c\nexport const one = 10;\n", encoding="utf-8")   # the stamp sees the sibling
+    assert "const one = 10;" in jsmodules.bundle(entry)
+    for bad in ('"../../shared/a.js"', '"../shared/deeper/a.js"', '"/shared/a.js"'):
+        (entry.parent / "main.js").write_text(f"import {{ two }} from {bad};\nexport {{ two }};\n", encoding="utf-8")
+        with pytest.raises(ValueError, match="an import must read"):
+            jsmodules.bundle(entry)
+    (entry.parent / "main.js").write_text('import { two } from "../elsewhere/a.js";\nexport { two };\n', encoding="utf-8")
+    with pytest.raises(ValueError, match=re.escape("main.js imports ../elsewhere/a.js, which is not in")):
+        jsmodules.bundle(entry)
+
+
+def test_the_twin_explorer_shares_the_explorer_s_canvas_and_model_modules() -> None:
+    from coursekit.views import twin_web
+
+    names = [m.name for m in jsmodules.modules(twin_web.TWIN_EXPLORER_JS)]
+    assert "../explorer_web/canvas.js" in names and "../explorer_web/model.js" in names
+    twin_folder = twin_web.TWIN_EXPLORER_JS.parent
+    for p in twin_folder.glob("*.js"):   # no copy of the shared helpers left in the twin's own modules
+        text = p.read_text(encoding="utf-8")
+        assert not re.search(r"^(?:export )?function (?:prepare|setupCanvas|niceStep|ticks|tickLabel|staticModel)\(",
+                             text, re.M), p.name
+
+
 # =========================================================================== the browser
 
 
