@@ -28,7 +28,9 @@ aligned to animation frames, so it is about one frame (16.7 ms at 60 Hz) plus th
 inside it (its p95); during a drag they fall between frames.
 
 Medians and 95th percentiles in ms; aims: JS update median <= 8 ms and p95 <= 16 ms.
-The last line is the ratio of the medians, Python update / JS update.
+Then the ratio of the medians, Python update / JS update; then, unless ``--explorer-only`` is
+given, the design studio's cases (``benchmarks/browser_studio.py``: all four views per move, the PID
+and a compensator of six poles and zeros per plant version, the same aims).
 """
 
 from __future__ import annotations
@@ -178,5 +180,18 @@ def main() -> int:
     return 0
 
 
+def main_with_studio(argv: list[str]) -> int:
+    """The explorer's cases, then (unless ``--explorer-only``) the design studio's four views with the
+    PID and with a six-root compensator per plant version (``benchmarks/browser_studio.py``, the same aims)."""
+    status = main()
+    if "--explorer-only" in argv or status != 0:
+        return status
+    sys.path.insert(0, str(Path(__file__).resolve().parent))
+    import browser_studio
+
+    print("\nthe design studio (benchmarks/browser_studio.py):")
+    return browser_studio.main()
+
+
 if __name__ == "__main__":
-    sys.exit(main())
+    sys.exit(main_with_studio(sys.argv[1:]))
