@@ -1,8 +1,8 @@
 """The browser root-locus explorer: its plant data, built from coursekit, and its Python reference.
 
 One ES module, :func:`bundle` (the entry ``explorer.js`` beside this file,
-:data:`EXPLORER_JS`, with the modules it imports: ``numerics.js``, ``loop.js``, ``views.js``,
-``ui.js``, written as one module by :mod:`coursekit.views.explorer_web.jsmodules`), runs the
+:data:`EXPLORER_JS`, with the modules it imports: ``numerics.js``, ``loop.js``, ``model.js``,
+``canvas.js``, ``views.js``, ``ui.js``, written as one module by :mod:`coursekit.views.explorer_web.jsmodules`), runs the
 explorer in the reader's browser: in the static book without a kernel
 (``mountStatic(el)`` reads the JSON of :func:`static_state`) and in JupyterLab as an
 anywidget (its default export). Every host loads that one text: the book's

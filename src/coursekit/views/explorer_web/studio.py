@@ -5,7 +5,8 @@ locus over the compensator's gain, Bode magnitude and phase with the margins, th
 with the encirclement count, and the step response, continuous and sampled. One ES module,
 :func:`bundle` (the entry ``studio.js`` beside this file with the modules it imports:
 ``studio_loop.js``, ``studio_views.js``, ``studio_ui.js``, ``compensator.js``, ``frequency.js``,
-``freqviews.js`` and the explorer's ``numerics.js``, ``loop.js``, ``views.js``), runs it in the
+``freqviews.js`` and the explorer's ``numerics.js``, ``loop.js``, ``canvas.js``, ``views.js``,
+``model.js``, ``ui.js``), runs it in the
 static book (``mountStudioStatic(el)`` on the JSON of :func:`studio_state`) and in JupyterLab
 (:class:`coursekit.views.studio_widget.DesignStudio`).
 

@@ -53,7 +53,8 @@ OUTPUT_KEYS = ("t", "tilt", "rate", "estimate", "target", "command", "motor_spee
 
 
 #: Chapter 7's explorer, the entry module: it imports ``twin.js``, ``twin_state.js``, ``twin_views.js``
-#: and ``twin_ui.js`` beside it (:func:`bundle` makes them one module; the state is
+#: and ``twin_ui.js`` beside it, and the explorer's ``canvas.js`` and ``model.js`` from
+#: ``../explorer_web`` (:func:`bundle` makes them one module; the state is
 #: :mod:`coursekit.views.twin_web.state`).
 TWIN_EXPLORER_JS = Path(__file__).with_name("twin_explorer.js")
 
