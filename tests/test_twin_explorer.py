@@ -322,7 +322,7 @@ def test_moves_like_a_student_and_the_page_runs_sim_twin(page: Any) -> None:
     page.mouse.click(bb["x"] + 0.8 * bb["width"], bb["y"] + bb["height"] / 2)
     shown = _wait_ran(page, "s.gains.kp > 20")
     _agrees(shown)
-    assert float(box.input_value()) == pytest.approx(shown["state"]["gains"]["kp"], rel=1e-9)
+    assert float(box.input_value()) == pytest.approx(shown["state"]["gains"]["kp"], rel=5e-7)   # 7 digits shown
     # the recommended cascade, in 1/8 step, pushed
     page.select_option("div.ck-twin select", "cascade")
     _agrees(_wait_ran(page, "s.law === 'cascade'"))
@@ -429,6 +429,10 @@ def _layout_problems(page: Any, width: int) -> list[str]:
         for b in boxes[i + 1:]:
             if min(a["x1"], b["x1"]) - max(a["x0"], b["x0"]) > 0.5 and min(a["y1"], b["y1"]) - max(a["y0"], b["y0"]) > 0.5:
                 found.append(f"{a['what']} overlaps {b['what']}")
+    # a number box shows its whole number (its text is no wider than the box)
+    cut = page.evaluate("""() => [...document.querySelectorAll('div.ck-twin input[type=text]')]
+      .filter((e) => e.scrollWidth > e.clientWidth + 1).map((e) => e.value)""")
+    found += [f"the number box showing {v} is too narrow for it" for v in cut]
     return found
 
 

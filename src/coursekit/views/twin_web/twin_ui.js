@@ -55,8 +55,8 @@ const CSS = `
 .ckt input[type=range]::-webkit-slider-thumb{-webkit-appearance:none;appearance:none;width:28px;height:28px;margin-top:-11px;border-radius:50%;background:#1f4e8c;border:2px solid #fff;box-shadow:0 0 0 1px #1f4e8c}
 .ckt input[type=range]::-moz-range-track{height:6px;background:#c4c4c4;border-radius:3px}
 .ckt input[type=range]::-moz-range-thumb{width:28px;height:28px;border-radius:50%;background:#1f4e8c;border:2px solid #fff}
-.ckt-controls{display:grid;grid-template-columns:max-content minmax(80px,1fr) 8em;gap:4px 10px;align-items:center;margin:10px 0 4px}
-.ckt.ckt-narrow .ckt-controls{grid-template-columns:minmax(0,1fr) 7em}
+.ckt-controls{display:grid;grid-template-columns:max-content minmax(80px,1fr) 9em;gap:4px 10px;align-items:center;margin:10px 0 4px}
+.ckt.ckt-narrow .ckt-controls{grid-template-columns:minmax(0,1fr) 9em}
 .ckt.ckt-narrow .ckt-lab{grid-column:1/-1;margin-bottom:-6px}
 .ckt-head{grid-column:1/-1;margin:8px 0 0;font-weight:600;font-size:13px}
 .ckt-controls input[type=text]{width:100%;font:inherit;font-size:16px;min-height:44px;padding:2px 4px;border:1px solid #5a5a5a;border-radius:3px}
@@ -76,7 +76,8 @@ function element(tag, attrs = {}, ...children) {
   return e;
 }
 
-function shown(v) { return Number.isFinite(v) ? String(Number(v.toPrecision(10))) : String(v); }
+// a number box shows 7 significant digits (the run uses the exact value; a phone's box holds about ten characters)
+function shown(v) { return Number.isFinite(v) ? String(Number(v.toPrecision(7))) : String(v); }
 function modeLabel(m) { return m === 1 ? "full" : `1/${m}`; }
 
 /**
