@@ -537,6 +537,8 @@ def test_phone_width_touch_drag_and_layout(open_page: Any) -> None:
             overlap_x = min(a["x1"], b["x1"]) - max(a["x0"], b["x0"])
             overlap_y = min(a["y1"], b["y1"]) - max(a["y0"], b["y0"])
             assert not (overlap_x > 1 and overlap_y > 1), f"{a} overlaps {b}"
+    cut = page.evaluate("() => [...document.querySelectorAll('.ckx input[type=text]')].filter((e) => e.scrollWidth > e.clientWidth + 1).map((e) => e.value)")
+    assert not cut, f"number boxes too narrow for their numbers: {cut}"
     locus, step = page.locator("canvas.ckx-locus").bounding_box(), page.locator("canvas.ckx-step").bounding_box()
     assert step["y"] >= locus["y"] + locus["height"], "the panels stack below 600 px"
 

@@ -390,6 +390,8 @@ def test_layout_at_desktop_and_phone_widths(open_page: Any, width: int) -> None:
     assert not over, over[:10]
     small = page.evaluate("() => [...document.querySelectorAll('.cks button')].filter((b) => b.getBoundingClientRect().height < 44).map((b) => b.textContent)")
     assert not small, small
+    cut = page.evaluate("() => [...document.querySelectorAll('.cks input[type=text]')].filter((e) => e.scrollWidth > e.clientWidth + 1).map((e) => e.value)")
+    assert not cut, f"number boxes too narrow for their numbers: {cut}"
     boxes = page.evaluate("() => [...document.querySelectorAll('.cks canvas')].map((c) => { const r = c.getBoundingClientRect(); return [r.left, r.top, r.right, r.bottom]; })")
     assert len(boxes) == 4
     for i, a in enumerate(boxes):
