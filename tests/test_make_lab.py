@@ -50,7 +50,12 @@ def test_make_lab_starts_and_prints_its_url_with_a_token(tmp_path: Path) -> None
     env = {**os.environ, "JUPYTER_CONFIG_DIR": str(tmp_path / "config"),
            "JUPYTER_RUNTIME_DIR": str(tmp_path / "runtime"), "JUPYTERLAB_WORKSPACES_DIR": str(tmp_path / "ws"),
            "BROWSER": "true"}
-    proc = subprocess.Popen(["make", "--no-print-directory", "lab", f"LAB_PORT={port}", "LAB_ARGS=--no-browser"],
+    # -o: the venv is made (make test made it); without it, a copy of the repository whose
+    # pyproject.toml is newer than the venv's stamp (benchmarks/build_time.py links the repository's
+    # .venv into a fresh clone) has make reinstall coursekit editable from the copy, and the
+    # repository's venv then imports coursekit from a folder that is deleted afterwards
+    proc = subprocess.Popen(["make", "--no-print-directory", "-o", ".venv/.installed", "lab", f"LAB_PORT={port}",
+                             "LAB_ARGS=--no-browser"],
                             cwd=ROOT, env=env, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True,
                             start_new_session=True)
     lines: list[str] = []
