@@ -248,9 +248,26 @@ def test_static_values_and_url():
 
 
 def test_script_json_escapes_markup():
-    text = ew._script_json({"label": "</script><!-- & -->"})
+    from coursekit.views import embed
+
+    text = embed.script_json({"label": "</script><!-- & -->"})
     assert "<" not in text and ">" not in text and "&" not in text
     assert json.loads(text) == {"label": "</script><!-- & -->"}
+    with pytest.raises(ValueError):
+        embed.script_json({"x": float("nan")})       # no NaN in the page's JSON
+
+
+def test_the_mount_script_mounts_each_kind_with_its_export_and_refuses_bad_input():
+    from coursekit.views import embed
+
+    text = embed.mount_script("studio", "../_static/s.js", what="The design studio", mount="mountStudioStatic")
+    assert 'querySelectorAll("div.ck-studio:not([data-ck-mounted])")' in text and 'import("../_static/s.js")' in text
+    assert "m.mountStudioStatic(el)" in text and '"The design studio could not start: "' in text
+    assert "m.mountStatic(el)" in embed.mount_script("twin", "x.js", what="The twin explorer")
+    for bad in ({"kind": "ck-x"}, {"mount": "a.b"}, {"url": 'x.js"); alert(1); ("'}):
+        args = {"kind": "x", "url": "x.js", "mount": "mountStatic", **bad}
+        with pytest.raises(ValueError, match=next(iter(bad))):
+            embed.mount_script(args["kind"], args["url"], what="X", mount=args["mount"])
 
 
 _JS_NUMBER = re.compile(r"(?<![\w.$])(?:\d+\.\d*|\.\d+|\d+)(?:[eE][-+]?\d+)?(?![\w.])")

@@ -34,7 +34,7 @@ import pytest
 
 from coursekit import sphinx_offline
 from coursekit.sim import twin
-from coursekit.views import live, twin_web
+from coursekit.views import embed, live, twin_web
 from coursekit.views import twin_web_widget as tww
 from coursekit.views.twin_web import state as ts
 from conftest import BrowserPages, browser_pages  # tests/conftest.py
@@ -220,7 +220,7 @@ def test_no_published_number_is_typed_in_the_javascript() -> None:
     from test_explorer_widget import _js_hits
 
     assert _js_hits(twin_web.bundle()) == []
-    assert _js_hits(tww._MOUNT) == []
+    assert _js_hits(embed.mount_script("twin", "x.js", what="The twin explorer")) == []
     assert _js_hits("const kp = 9.7289;")      # the thesis's Kp, typed: found
 
 

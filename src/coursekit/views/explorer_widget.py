@@ -33,7 +33,6 @@ in the book and in JupyterLab.
 from __future__ import annotations
 
 import html
-import json
 from pathlib import Path
 from typing import Any
 
@@ -42,6 +41,7 @@ import traitlets
 
 from coursekit.design import rootlocus
 from coursekit.views import explorer_web
+from coursekit.views.embed import mount_script, script_json
 from coursekit.views.explorer_web import check_param, plant_by_id
 from coursekit.views.live import live_kernel
 
@@ -149,22 +149,7 @@ class RootLocusExplorer(anywidget.AnyWidget):
                 setattr(self, k, plant["defaults"][k])
 
 
-def _script_json(data: object) -> str:
-    """JSON safe inside ``<script type="application/json">`` (no ``</script>``, no ``<!--``)."""
-    text = json.dumps(data, allow_nan=False, separators=(",", ":"), ensure_ascii=True)
-    return text.replace("<", "\\u003c").replace(">", "\\u003e").replace("&", "\\u0026")
 
-
-_MOUNT = """\
-<script type="module">
-for (const el of document.querySelectorAll("div.ck-explorer:not([data-ck-mounted])")) {
-  el.dataset.ckMounted = "1";
-  const note = el.querySelector(".ck-explorer-fallback");
-  import("%(url)s")
-    .then((m) => { m.mountStatic(el); if (note) note.remove(); })
-    .catch((e) => { if (note) note.textContent = "The explorer could not start: " + e; });
-}
-</script>"""
 
 
 def explorer_html(plant_id: str | None = None, *, url: str = STATIC_URL, **values: Any) -> str:
@@ -181,11 +166,11 @@ def explorer_html(plant_id: str | None = None, *, url: str = STATIC_URL, **value
     pid = html.escape(str(plant["id"]), quote=True)
     label = html.escape(f"root-locus explorer: {plant.get('label', plant['id'])}", quote=True)
     return (f'<div class="ck-explorer" data-plant="{pid}" role="group" aria-label="{label}">\n'
-            f'<script type="application/json">{_script_json(state)}</script>\n'
+            f'<script type="application/json">{script_json(state)}</script>\n'
             '<p class="ck-explorer-fallback">The root-locus explorer starts here: it runs in '
             "the browser, from this book's <code>_static/coursekit-explorer.js</code>. In "
             "JupyterLab, run the cell to get it as a live widget.</p>\n"
-            f"{_MOUNT % {'url': url}}\n</div>")
+            f"{mount_script('explorer', url, what='The explorer')}\n</div>")
 
 
 class StaticExplorer:

@@ -29,8 +29,8 @@ import control
 import traitlets
 
 from coursekit.design.compensator import Compensator
+from coursekit.views.embed import mount_script, script_json
 from coursekit.views.explorer_web import plant_by_id, studio
-from coursekit.views.explorer_widget import _script_json
 from coursekit.views.live import live_kernel
 
 __all__ = ["STATIC_URL", "DesignStudio", "StaticStudio", "design_studio", "studio_html"]
@@ -106,16 +106,6 @@ class DesignStudio(anywidget.AnyWidget):
             self.sample_time = plant["defaults"]["sample_time"]
 
 
-_MOUNT = """\
-<script type="module">
-for (const el of document.querySelectorAll("div.ck-studio:not([data-ck-mounted])")) {
-  el.dataset.ckMounted = "1";
-  const note = el.querySelector(".ck-studio-fallback");
-  import("%(url)s")
-    .then((m) => { m.mountStudioStatic(el); if (note) note.remove(); })
-    .catch((e) => { if (note) note.textContent = "The design studio could not start: " + e; });
-}
-</script>"""
 
 
 def studio_html(plant_id: str | None = None, *, controller: Any = None, requirements: dict[str, Any] | None = None,
@@ -126,11 +116,11 @@ def studio_html(plant_id: str | None = None, *, controller: Any = None, requirem
     pid = html.escape(str(plant["id"]), quote=True)
     label = html.escape(f"design studio: {plant.get('label', plant['id'])}", quote=True)
     return (f'<div class="ck-studio" data-plant="{pid}" role="group" aria-label="{label}">\n'
-            f'<script type="application/json">{_script_json(state)}</script>\n'
+            f'<script type="application/json">{script_json(state)}</script>\n'
             '<p class="ck-studio-fallback">The design studio starts here: it runs in the browser, '
             "from this book's <code>_static/coursekit-studio.js</code>. In JupyterLab, run the cell "
             "to get it as a live widget.</p>\n"
-            f"{_MOUNT % {'url': url}}\n</div>")
+            f"{mount_script('studio', url, what='The design studio', mount='mountStudioStatic')}\n</div>")
 
 
 class StaticStudio:

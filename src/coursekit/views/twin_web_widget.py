@@ -29,7 +29,6 @@ cell shows the same explorer in JupyterLab and in the book.
 from __future__ import annotations
 
 import html
-import json
 from typing import Any
 
 import anywidget
@@ -37,6 +36,7 @@ import traitlets
 
 from coursekit.sim.twin import TwinRun
 from coursekit.views import twin_web
+from coursekit.views.embed import mount_script, script_json
 from coursekit.views.live import live_kernel
 from coursekit.views.twin_web import state as ts
 
@@ -153,22 +153,7 @@ class TwinExplorer(anywidget.AnyWidget):
         return describe(self.run())
 
 
-def _script_json(data: object) -> str:
-    """JSON safe inside ``<script type="application/json">`` (no ``</script>``, no ``<!--``)."""
-    text = json.dumps(data, allow_nan=False, separators=(",", ":"), ensure_ascii=True)
-    return text.replace("<", "\\u003c").replace(">", "\\u003e").replace("&", "\\u0026")
 
-
-_MOUNT = """\
-<script type="module">
-for (const el of document.querySelectorAll("div.ck-twin:not([data-ck-mounted])")) {
-  el.dataset.ckMounted = "1";
-  const note = el.querySelector(".ck-twin-fallback");
-  import("%(url)s")
-    .then((m) => { m.mountStatic(el); if (note) note.remove(); })
-    .catch((e) => { if (note) note.textContent = "The twin explorer could not start: " + e; });
-}
-</script>"""
 
 
 def twin_explorer_html(*, url: str = STATIC_URL, **values: Any) -> str:
@@ -180,11 +165,11 @@ def twin_explorer_html(*, url: str = STATIC_URL, **values: Any) -> str:
     state = ts.static_state(**values)
     return ('<div class="ck-twin" role="group" aria-label="firmware twin explorer: the robot on its firmware, '
             'rerun in the browser">\n'
-            f'<script type="application/json">{_script_json(state)}</script>\n'
+            f'<script type="application/json">{script_json(state)}</script>\n'
             '<p class="ck-twin-fallback">The twin explorer starts here: it runs the firmware twin in the '
             "browser, from this book's <code>_static/coursekit-twin.js</code>. In JupyterLab, run the cell "
             "to get it as a live widget.</p>\n"
-            f"{_MOUNT % {'url': html.escape(url, quote=True)}}\n</div>")
+            f"{mount_script('twin', html.escape(url, quote=True), what='The twin explorer')}\n</div>")
 
 
 class StaticTwinExplorer:
