@@ -241,9 +241,11 @@ class BrowserPages:
         self.errors: list[str] = []
 
     def open(self, url: str, *, width: int = 1280, height: int = 900, touch: bool = False,
-             scale: float | None = None, ready: str | None = None, console: bool = True) -> Any:
+             scale: float | None = None, ready: str | None = None, console: bool = True,
+             scripts: list[str] | None = None) -> Any:
         """A fresh page on ``url`` at ``width`` x ``height`` (``touch``: a phone's touch screen, with
-        ``scale`` its device pixel ratio), once the JavaScript condition ``ready`` holds."""
+        ``scale`` its device pixel ratio), once the JavaScript condition ``ready`` holds; the URL of
+        every ``.js`` file the page requests is appended to ``scripts`` if given."""
         options: dict[str, Any] = {"viewport": {"width": width, "height": height}}
         if touch:
             options.update(has_touch=True, is_mobile=True)
@@ -257,6 +259,8 @@ class BrowserPages:
         if console:
             page.on("console", lambda m: self.errors.append(f"console {m.type}: {m.text}")
                     if m.type == "error" else None)
+        if scripts is not None:
+            page.on("request", lambda r: scripts.append(r.url) if r.url.endswith(".js") else None)
         page.goto(url)
         if ready is not None:
             page.wait_for_function(ready)

@@ -456,32 +456,24 @@ def _screenshot_dir() -> Path:
 @pytest.mark.browser
 def test_book_page_mounts_every_explorer(chromium, built_book):
     """The built chapter 5: every ``div.ck-explorer`` mounts from the shipped module, also at 390 px."""
-    from conftest import screenshot_element, serve_directory
+    from conftest import browser_pages, screenshot_element, serve_directory
 
-    browser = _browser(chromium)
     page_rel = "notebooks/05_root_locus_design.html"
     html_dir = built_book.html_dir
     assert (html_dir / "_static" / "coursekit-explorer.js").is_file()
-    with serve_directory(html_dir, name="book-http-explorer") as base:
-        for name, viewport, touch in (("desktop", {"width": 1280, "height": 900}, False),
-                                      ("phone", {"width": 390, "height": 844}, True)):
-            ctx = browser.new_context(viewport=viewport, has_touch=touch, is_mobile=touch)
-            page = ctx.new_page()
-            errors: list[str] = []
-            page.on("pageerror", lambda e: errors.append(str(e)))
+    with serve_directory(html_dir, name="book-http-explorer") as base, browser_pages(chromium, 30_000) as pages:
+        for name, (width, height), touch in (("desktop", (1280, 900), False), ("phone", (390, 844), True)):
             scripts: list[str] = []
-            page.on("request", lambda r: scripts.append(r.url) if r.url.endswith(".js") else None)
-            page.goto(base + page_rel, wait_until="load")
+            page = pages.open(base + page_rel, width=width, height=height, touch=touch, console=False, scripts=scripts)
             n = page.locator("div.ck-explorer").count()
             assert n >= 1
             page.wait_for_function("(n) => document.querySelectorAll('div.ck-explorer[data-ck-mounted]').length"
                                    " === n && !document.querySelector('.ck-explorer-fallback')", arg=n)
-            assert errors == [], errors
+            assert pages.errors == [], pages.errors
             assert sum(u.endswith("/_static/coursekit-explorer.js") for u in scripts) == 1
             first = page.locator("div.ck-explorer").first
             first.scroll_into_view_if_needed()
             screenshot_element(first, _screenshot_dir() / f"05_explorer_book_{name}.png")
-            ctx.close()
 
 
 

@@ -500,26 +500,19 @@ def test_the_static_embed_carries_the_state_and_imports_the_shipped_module(tmp_p
 @pytest.mark.browser
 def test_book_pages_mount_every_studio(chromium: Any, built_book: Any) -> None:
     """The built chapters 10 and 12: every ``div.ck-studio`` mounts from the shipped module, at 1280 and 390 px."""
-    browser = chromium.require()
     html_dir = built_book.html_dir
     assert (html_dir / "_static" / "coursekit-studio.js").is_file()
-    with serve_directory(html_dir, name="book-http-studio") as base:
+    with serve_directory(html_dir, name="book-http-studio") as base, browser_pages(chromium, TIMEOUT_MS) as pages:
         for rel in ("notebooks/10_balancing.html", "notebooks/12_propeller_tuning.html"):
             for width, touch in ((1280, False), (390, True)):
-                ctx = browser.new_context(viewport={"width": width, "height": 900}, has_touch=touch, is_mobile=touch)
-                page = ctx.new_page()
-                page.set_default_timeout(TIMEOUT_MS)
-                errors: list[str] = []
-                page.on("pageerror", lambda e: errors.append(str(e)))
                 scripts: list[str] = []
-                page.on("request", lambda r: scripts.append(r.url) if r.url.endswith(".js") else None)
-                page.goto(base + rel, wait_until="load")
+                page = pages.open(base + rel, width=width, touch=touch, console=False, scripts=scripts)
                 n = page.locator("div.ck-studio").count()
                 assert n == 1, rel
                 page.wait_for_function("() => document.querySelector('div.ck-studio[data-ck-mounted]')"
                                        " && !document.querySelector('.ck-studio-fallback')"
                                        " && document.querySelector('div.ck-studio').coursekitStudio?.result()")
-                assert errors == [], errors
+                assert pages.errors == [], pages.errors
                 assert sum(u.endswith("/_static/coursekit-studio.js") for u in scripts) == 1
                 wide = page.evaluate("() => { const W = document.documentElement.clientWidth;"
                                      " return [...document.querySelectorAll('.cks *')].filter((e) => e.getBoundingClientRect().right > W + 1).length; }")
@@ -528,7 +521,6 @@ def test_book_pages_mount_every_studio(chromium: Any, built_book: Any) -> None:
                 el.scroll_into_view_if_needed()
                 SCREENSHOTS.mkdir(parents=True, exist_ok=True)
                 screenshot_element(el, SCREENSHOTS / f"studio-{rel.split('/')[1][:2]}-book-{width}.png")
-                ctx.close()
 
 
 _PIXEL = """([panel, x, y]) => { const c = window.harness.el.coursekitStudio.canvases[panel];

@@ -2,7 +2,9 @@
 // chapter 7's twin explorer (../twin_web): each page is driven by an anywidget-like model (get,
 // set, save_changes, on, off); in JupyterLab anywidget gives it, and in the static book it is
 //
-// - staticModel(initial): the same interface over an in-page object, with no kernel behind it.
+// - staticModel(initial): the same interface over an in-page object, with no kernel behind it;
+// - staticModelOf(el, caller): that model on the JSON of the <script type="application/json"> in el
+//   (the static book's embed); caller names the mount function in the error when there is none.
 
 export function staticModel(initial = {}) {
   // an in-page model with the anywidget interface (no kernel): get/set/save_changes/on/off
@@ -28,4 +30,10 @@ export function staticModel(initial = {}) {
       if (i >= 0) list.splice(i, 1);
     },
   };
+}
+
+export function staticModelOf(el, caller) {
+  const script = el.querySelector('script[type="application/json"]');
+  if (!script) throw new Error(`${caller}: no <script type="application/json"> in the element`);
+  return staticModel(JSON.parse(script.textContent));
 }

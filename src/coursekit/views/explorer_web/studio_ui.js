@@ -14,7 +14,7 @@
 import { fmt, fmtC, isFiniteC } from "./numerics.js";
 import { COLORS } from "./views.js";
 import { parseTyped } from "./ui.js";
-import { staticModel } from "./model.js";
+import { staticModelOf } from "./model.js";
 import { studioCompute } from "./studio_loop.js";
 import { drawStudioLocus, drawStudioStep } from "./studio_views.js";
 import { addRoot, removeRoot, moveRoot, presetFor, checkCompensator } from "./compensator.js";
@@ -51,9 +51,7 @@ export function checkStudioField(name, text, tFinal) {
 }
 
 export function mountStudioStatic(el) {
-  const script = el.querySelector('script[type="application/json"]');
-  if (!script) throw new Error("mountStudioStatic: no <script type=\"application/json\"> in the element");
-  return mountStudio(el, staticModel(JSON.parse(script.textContent)));
+  return mountStudio(el, staticModelOf(el, "mountStudioStatic"));
 }
 
 const STUDIO_CSS = `

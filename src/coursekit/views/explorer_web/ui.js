@@ -1,7 +1,7 @@
 // coursekit explorer, the UI: the page around the views, driven by an anywidget-like model
 // (get, set, save_changes, on, off) so that it runs the same in JupyterLab and in the static book:
 //
-// - mountStatic(el): the explorer mounted, without a kernel (model.js's staticModel), on the JSON
+// - mountStatic(el): the explorer mounted, without a kernel (model.js's staticModelOf), on the JSON
 //   of coursekit.views.explorer_web.static_state inside el;
 // - mount(el, model): the plant buttons, the two panels (views.js), the sliders and number
 //   boxes, the status line and the flags; dragging on the s-plane (mouse, pen, touch); the
@@ -13,7 +13,7 @@
 import { isFiniteC, fmt, fmtC } from "./numerics.js";
 import { compute, overshootText } from "./loop.js";
 import { COLORS, drawLocusPanel, drawStepPanel } from "./views.js";
-import { staticModel } from "./model.js";
+import { staticModelOf } from "./model.js";
 
 // ------------------------------------------------------------------ the page: models
 
@@ -28,9 +28,7 @@ export const LABELS = {
 };
 
 export function mountStatic(el) {
-  const script = el.querySelector('script[type="application/json"]');
-  if (!script) throw new Error("mountStatic: no <script type=\"application/json\"> in the element");
-  return mount(el, staticModel(JSON.parse(script.textContent)));
+  return mount(el, staticModelOf(el, "mountStatic"));
 }
 
 // ------------------------------------------------------------------ the page: style

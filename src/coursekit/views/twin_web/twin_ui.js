@@ -1,8 +1,8 @@
 // coursekit twin explorer, the UI: the page around the views, driven by an anywidget-like model
 // (get, set, save_changes, on, off), so that it runs the same in JupyterLab and in the static book:
 //
-// - mountStatic(el): the explorer mounted, without a kernel (../explorer_web/model.js's
-//   staticModel), on the JSON of coursekit.views.twin_web.state.static_state inside el;
+// - mountStatic(el): the explorer mounted, without a kernel (../explorer_web/model.js's staticModelOf),
+//   on the JSON of coursekit.views.twin_web.state.static_state inside el;
 // - mount(el, model): the law menu, the micro-step and wiring buttons, the noise switch, the
 //   gains of the law and the experiment (tilt, push, length) as sliders with number boxes, the
 //   verdict, the robot's side view (played with a button and a time slider) and the two time
@@ -13,15 +13,13 @@
 
 import { SCENARIO_FIELDS, SCENARIO_LABELS, lawOf, defaultGains, checkState, runState, checkTyped, verdict, facts } from "./twin_state.js";
 import { TWIN_COLORS, drawRobot, drawTraces } from "./twin_views.js";
-import { staticModel } from "../explorer_web/model.js";
+import { staticModelOf } from "../explorer_web/model.js";
 
 // The traits of the model besides data and message, in the order of a state.
 export const TRAITS = ["law", "gains", "microstep", "wiring_sign", "noise", ...SCENARIO_FIELDS];
 
 export function mountStatic(el) {
-  const script = el.querySelector('script[type="application/json"]');
-  if (!script) throw new Error("mountStatic: no <script type=\"application/json\"> in the element");
-  return mount(el, staticModel(JSON.parse(script.textContent)));
+  return mount(el, staticModelOf(el, "mountStatic"));
 }
 
 const CSS = `
